@@ -1,0 +1,94 @@
+"""armlab command line: `armlab run …` (headless experiments)."""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from app.params import ParamError, parse_assignments
+
+
+def _plain(x):
+    """JSON-safe copy: numpy scalars/arrays to Python, non-finite floats to None."""
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if hasattr(x, "tolist"):
+        return _plain(x.tolist())
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def _print_summary(out: dict) -> None:
+    p, m, pr = out["params"], out["metrics"], out["prediction"]
+    print(f"joint-step  robot={p['robot']}  joint={p['joint']}  controller={p['controller']}")
+    print(f"  ({p['convention']})")
+    for k in ("Kp", "Kd", "Ki", "r", "J_eff", "B_eff", "Km", "Kb", "R", "L", "Jm", "Bm", "step", "d0"):
+        print(f"  {k:<14}{p[k]:.6g}")
+    print("simulated (nonlinear robot + motors):")
+    for k, v in m.items():
+        print(f"  {k:<14}{v if not isinstance(v, float) else f'{v:.6g}'}")
+    print("predicted (linear single-joint model):")
+    for k, v in pr.items():
+        print(f"  {k:<14}{v}")
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from app import experiments
+    from app.physics.robot import RobotFileError, list_robots
+
+    if args.experiment != "joint-step":
+        raise ParamError(f"unknown experiment {args.experiment!r}; allowed: joint-step")
+    values = parse_assignments(args.set or [], experiments.JOINT_STEP_PARAMS)
+    if args.robot not in list_robots():
+        raise ParamError(f"unknown robot {args.robot!r}; allowed: {', '.join(list_robots())}")
+    try:
+        exp = experiments.load(args.robot, joint=args.joint - 1, controller=args.controller,
+                               duration=args.duration, **{k: v for k, v in values.items() if k != "r"})
+    except RobotFileError as e:
+        print(f"armlab: error: {e}", file=sys.stderr)
+        return 2
+    if "r" in values:
+        exp = experiments.replace(exp, robot=experiments.with_gear(exp.robot, exp.joint, values["r"]))
+    out = experiments.run_joint_step(exp)
+    if args.json:
+        json.dump(_plain(out), sys.stdout, indent=2, allow_nan=False, ensure_ascii=False)
+        print()
+    else:
+        _print_summary(_plain(out))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="armlab", description="Interactive lab for feedback control of rigid robot manipulators")
+    sub = ap.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="run an experiment headless and print its numbers")
+    run.add_argument("experiment", help="joint-step")
+    run.add_argument("--robot", default="pendulum")
+    run.add_argument("--joint", type=int, default=1, help="joint number, from 1")
+    run.add_argument("--controller", default="tacho", choices=["pd", "tacho", "pid"])
+    run.add_argument("--set", action="append", metavar="NAME=VALUE",
+                     help="Kp, Kd, Ki, r, J_eff, step, period, dt, coulomb (motor side, SI)")
+    run.add_argument("--duration", type=float, default=2.0, help="seconds after the step")
+    run.add_argument("--json", action="store_true", help="print one JSON object")
+    run.set_defaults(func=cmd_run)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    if getattr(args, "duration", 1.0) is not None and not (0 < args.duration <= 60):
+        print("armlab: error: --duration must be in 0 … 60 s", file=sys.stderr)
+        return 2
+    try:
+        return args.func(args)
+    except ParamError as e:
+        print(f"armlab: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

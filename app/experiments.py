@@ -1,0 +1,184 @@
+"""Headless experiments: a scenario in, plain numbers out (for `armlab run`, graders and tests).
+
+joint-step: a step of one joint's motor angle under gravity, the other joints held by their own
+loops, in voltage mode (DC motors through the gears), compared with the linear prediction of the
+course's single-joint model. Everything is in the course's convention: motor side, θ = θ_m = q/r;
+gains in V/rad, V·s/rad, V/(rad·s); errors in motor radians.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+import math
+
+import control as ct
+import numpy as np
+
+from app.analysis import linear
+from app.control import make_controller
+from app.params import ParamError, ParamSpec
+from app.physics.robot import Robot, load_robot
+from app.physics.simulator import SimResult, Simulator
+from app.references import Step
+
+CONTROLLERS = {"pd": "pd", "tacho": "tacho", "pid": "pid"}
+STRUCTURE = {"pd": "pd", "tacho": "tacho", "pid": "pid"}
+
+JOINT_STEP_PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
+    ParamSpec("Kp", 0.0, 1e4, "V/rad", "proportional gain (motor side)"),
+    ParamSpec("Kd", 0.0, 1e3, "V·s/rad", "derivative / tachometer gain (motor side)"),
+    ParamSpec("Ki", 0.0, 1e6, "V/(rad·s)", "integral gain (motor side), pid only"),
+    ParamSpec("r", 1 / 200, 1.0, "", "gear ratio θ_s/θ_m of the stepped joint (1 = direct drive)"),
+    ParamSpec("J_eff", 1e-8, 10.0, "kg·m²", "design effective inertia of the linear model (motor side)"),
+    ParamSpec("step", -1000.0, 1000.0, "rad", "step of the motor angle θ* (motor side)"),
+    ParamSpec("period", 1e-4, 0.05, "s", "controller sampling period"),
+    ParamSpec("dt", 1e-5, 0.01, "s", "simulation time step"),
+    ParamSpec("coulomb", 0.0, 1.0, "", "scale of the Coulomb friction (0 = off, 1 = the robot file's)"),
+)}
+
+
+@dataclass(frozen=True)
+class JointStep:
+    robot: Robot
+    joint: int                 # 0-based index
+    controller: str = "tacho"
+    Kp: float | None = None    # None: chosen by the default rule (see default_gains)
+    Kd: float | None = None
+    Ki: float | None = None
+    J_eff: float | None = None  # None: the worst case J_m + r² d_kk over the joint ranges
+    step: float | None = None  # motor rad; None: a step whose first voltage is 80 % of v_max
+    duration: float = 2.0
+    period: float = 1e-3
+    dt: float = 1e-3
+    coulomb: float = 1.0
+
+
+def default_gains(actuator, J_eff: float, controller: str) -> tuple[float, float, float]:
+    """The rule the defaults follow: ω_n = max(30 rad/s, B_eff/J_eff), ζ = 1, and for PID an
+    integral corner five times below ω_n (well inside the Routh bound K_i < 2 ζ ω_n K_p)."""
+    wn = max(30.0, actuator.B_eff / J_eff)
+    Kp = wn**2 * J_eff * actuator.R / actuator.Km
+    Kd = linear.kd_for_critical_damping(actuator, J_eff, Kp)
+    Ki = Kp * wn / 5 if controller == "pid" else 0.0
+    return Kp, Kd, Ki
+
+
+def with_gear(robot: Robot, joint: int, r: float) -> Robot:
+    acts = list(robot.actuators)
+    acts[joint] = replace(acts[joint], r=r)
+    return robot.with_actuators(tuple(acts))
+
+
+def _design_inertia(robot: Robot, k: int) -> float:
+    return robot.j_eff_range(k).worst
+
+
+def resolve(exp: JointStep) -> tuple[JointStep, list[linear.JointLoop]]:
+    """Fill every default, validate the step against the joint limits, and return the loop of
+    each joint (the stepped one first-class, the others holding)."""
+    robot = exp.robot
+    if not 0 <= exp.joint < robot.nq:
+        raise ParamError(f"joint {exp.joint + 1} does not exist: {robot.name} has joints 1 … {robot.nq}")
+    if exp.controller not in CONTROLLERS:
+        raise ParamError(f"unknown controller {exp.controller!r}; allowed: {', '.join(CONTROLLERS)}")
+    loops = []
+    for k, act in enumerate(robot.actuators):
+        J = exp.J_eff if (k == exp.joint and exp.J_eff is not None) else _design_inertia(robot, k)
+        Kp, Kd, Ki = default_gains(act, J, exp.controller)
+        if k == exp.joint:
+            Kp = Kp if exp.Kp is None else exp.Kp
+            Kd = linear.kd_for_critical_damping(act, J, Kp) if exp.Kd is None else exp.Kd
+            if exp.controller == "pid":
+                wn = math.sqrt(Kp * act.Km / (act.R * J)) if Kp > 0 else 0.0
+                Ki = Kp * wn / 5 if exp.Ki is None else exp.Ki
+            else:
+                Ki = 0.0
+        loops.append(linear.JointLoop(actuator=act, J_eff=J, Kp=Kp, Kd=Kd, Ki=Ki, structure=STRUCTURE[exp.controller]))
+    k = exp.joint
+    act = robot.actuators[k]
+    step = exp.step
+    if step is None:
+        step = 0.8 * act.v_max / loops[k].Kp if loops[k].Kp > 0 else 1.0
+        step = min(step, 0.2 / act.r)  # at most 0.2 rad at the link
+    q0 = robot.q_home()
+    q1k = q0[k] + act.r * step
+    lo, hi = robot.q_lower[k], robot.q_upper[k]
+    if not lo <= q1k <= hi:
+        raise ParamError(f"step = {step:g} rad (motor) takes joint {k + 1} to {q1k:g} rad, outside its limits "
+                         f"{lo:g} … {hi:g} rad: allowed step {(lo - q0[k]) / act.r:g} … {(hi - q0[k]) / act.r:g} rad")
+    return replace(exp, Kp=loops[k].Kp, Kd=loops[k].Kd, Ki=loops[k].Ki, J_eff=loops[k].J_eff, step=step), loops
+
+
+def settle_time(loops: list[linear.JointLoop]) -> float:
+    """Time to let the arm come to rest under its loops before the step (the integrators of a
+    PID take their time): five slowest time constants, between 0.5 s and 5 s."""
+    slow = min(min(abs(p.real) for p in linear.closed_loop_poles(lp)) for lp in loops)
+    return float(np.clip(5.0 / max(slow, 1e-9), 0.5, 5.0))
+
+
+def simulate(exp: JointStep, loops: list[linear.JointLoop]) -> tuple[SimResult, float]:
+    """Run the full nonlinear robot with motors. Returns the result with t = 0 at the step, and
+    the link position just before the step."""
+    robot = exp.robot
+    sim = Simulator(robot, mode="voltage", dt=exp.dt, coulomb=exp.coulomb)
+    ctrl = make_controller(exp.controller, exp.period,
+                           Kp=np.array([lp.Kp for lp in loops]), Kd=np.array([lp.Kd for lp in loops]),
+                           **({"Ki": np.array([lp.Ki for lp in loops])} if exp.controller == "pid" else {}))
+    q0 = robot.q_home()
+    q1 = q0.copy()
+    q1[exp.joint] += robot.actuators[exp.joint].r * exp.step
+    t_pre = settle_time(loops)
+    t_pre = round(t_pre / exp.period) * exp.period
+    res = sim.run(ctrl, Step(q0, q1, t0=t_pre), t_pre + exp.duration, q0=q0)
+    k0 = int(round(t_pre / exp.dt))
+    q_before = res.q[min(k0, len(res.q) - 1), exp.joint]
+    res = res.since(k0, t_pre)
+    return res, q_before
+
+
+def metrics(exp: JointStep, res: SimResult, q_before: float) -> dict:
+    """Step metrics of the stepped joint, motor side."""
+    k = exp.joint
+    r = res.r[k]
+    out = {"stable": bool(res.stable), "t_unstable": res.t_unstable}
+    after = res.t >= 0
+    th = res.q[after, k] / r
+    sat = res.saturated[after, k]
+    out["peak_voltage"] = float(np.max(np.abs(res.v[after, k]))) if after.any() else 0.0
+    out["saturated"] = bool(sat.any())
+    out["saturated_time"] = float(sat.sum() * exp.dt)
+    if not res.stable or th.size < 3:
+        out.update(final_error=None, overshoot_pct=None, settling_time=None, rise_time=None)
+        return out
+    y = th - q_before / r
+    info = ct.step_info(y, T=res.t[after], yfinal=y[-1])
+    out["final_error"] = float(res.motor_error[-1, k])
+    out["overshoot_pct"] = float(info["Overshoot"])
+    out["settling_time"] = float(info["SettlingTime"])
+    out["rise_time"] = float(info["RiseTime"])
+    return out
+
+
+def run_joint_step(exp: JointStep) -> dict:
+    """The whole experiment as one JSON-ready dict: params, metrics, prediction."""
+    exp, loops = resolve(exp)
+    k = exp.joint
+    act = exp.robot.actuators[k]
+    q1 = exp.robot.q_home().copy()
+    q1[k] += act.r * exp.step
+    d0 = float(exp.robot.gravity(q1)[k])
+    res, q_before = simulate(exp, loops)
+    loop = loops[k]
+    params = {
+        "robot": exp.robot.name, "joint": k + 1, "controller": exp.controller,
+        "convention": "motor side: θ = θ_m = q/r; gains in V/rad, V·s/rad, V/(rad·s); angles and errors in motor rad",
+        "Kp": loop.Kp, "Kd": loop.Kd, "Ki": loop.Ki, "r": act.r, "J_eff": loop.J_eff, "B_eff": act.B_eff,
+        "Km": act.Km, "Kb": act.Kb, "R": act.R, "L": act.L, "Jm": act.Jm, "Bm": act.Bm,
+        "step": exp.step, "step_link_rad": act.r * exp.step, "d0": d0, "v_max": act.v_max,
+        "duration": exp.duration, "period": exp.period, "dt": exp.dt, "coulomb": exp.coulomb,
+    }
+    return {"params": params, "metrics": metrics(exp, res, q_before),
+            "prediction": linear.prediction(loop, d0=d0, step=exp.step)}
+
+
+def load(robot: str, **kw) -> JointStep:
+    return JointStep(robot=load_robot(robot), **kw)

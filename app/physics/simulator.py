@@ -1,0 +1,283 @@
+"""Fixed-step, deterministic simulation of the whole robot with its drives.
+
+The robot (pinocchio) carries the reflected rotor inertia J_m/r² on each geared joint, the
+reflected motor friction B_m/r² and Coulomb friction T_c/r. Two drive modes:
+
+* ``voltage``: DC motors through the gears (course I.1–I.3). Per joint
+  L di/dt = v − R i − K_b θ̇_m and the link receives K_m i / r.
+* ``torque``: ideal joint torques (course I.4, II); the current is what an ideal current
+  drive would need, i = r τ / K_m.
+
+The controller is sampled every ``control_period`` (an integer number of steps) and its
+command held in between (zero-order hold), after saturation at the drive's limit.
+
+Integration (step h): the electrical equation and every term linear in q̇ (B_m/r², the
+back-emf damping K_b K_m/(r² (R + L/h))) are taken implicitly (backward Euler), the rest of the
+rigid-body dynamics explicitly, then q is advanced with the new velocity (symplectic Euler).
+The implicit part reduces to one articulated-body solve with the extra diagonal h·B_imp added to
+pinocchio's armature, so a stiff motor (L/R far below h, or large reflected damping) costs no
+more than a soft one and cannot blow the step up. Coulomb friction is regularised below a
+speed v_s chosen from h so that its explicit treatment is stable too.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Callable
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from app.control.base import Controller
+from app.references import Reference
+
+# A callable giving a link-side torque vector from (t, q, q̇, q*) — disturbances and feedforwards.
+TorqueFn = Callable[[float, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+
+MODES = ("voltage", "torque")
+
+
+@dataclass
+class SimResult:
+    """Logged signals, one row per integration step (t[0] = 0 is the initial state).
+
+    Link side: q, qd, q_ref, error = q_ref − q (rad, rad/s). Motor side: v (V), i (A), tau_m =
+    K_m i (N·m). tau = link torque delivered by the drive. u = controller command in its own
+    coordinates (V in voltage mode, N·m in torque mode). saturated[k, j] = the drive limit clipped
+    joint j's command at that step.
+    """
+
+    mode: str
+    r: np.ndarray
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    q_ref: np.ndarray
+    v: np.ndarray
+    i: np.ndarray
+    tau_m: np.ndarray
+    tau: np.ndarray
+    u: np.ndarray
+    saturated: np.ndarray
+    stable: bool = True
+    t_unstable: float | None = None
+    reason: str = ""
+
+    @property
+    def error(self) -> np.ndarray:
+        return self.q_ref - self.q
+
+    @property
+    def motor_error(self) -> np.ndarray:
+        """ε = θ* − θ on the motor side (θ_m = q / r), the course's error."""
+        return self.error / self.r
+
+    @property
+    def theta(self) -> np.ndarray:
+        return self.q / self.r
+
+    def since(self, k0: int, t0: float) -> "SimResult":
+        """The part of the run from step k0 on, with time counted from t0."""
+        arrays = {f: getattr(self, f)[k0:] for f in ("q", "qd", "q_ref", "v", "i", "tau_m", "tau", "u", "saturated")}
+        t_bad = None if self.t_unstable is None else self.t_unstable - t0
+        return replace(self, t=self.t[k0:] - t0, t_unstable=t_bad, **arrays)
+
+    def saturation_intervals(self, joint: int) -> list[tuple[float, float]]:
+        """[(t_start, t_end), …] during which joint's command was clipped."""
+        s = self.saturated[:, joint].astype(np.int8)
+        edges = np.flatnonzero(np.diff(np.concatenate(([0], s, [0]))))
+        return [(float(self.t[a]), float(self.t[min(b, len(self.t) - 1)])) for a, b in zip(edges[::2], edges[1::2])]
+
+
+@dataclass
+class Simulator:
+    robot: object  # app.physics.robot.Robot
+    mode: str = "voltage"
+    dt: float = 1e-3
+    v_max: np.ndarray | None = None
+    tau_max: np.ndarray | None = None
+    coulomb: float = 1.0  # scale of the robot file's Coulomb friction (0 turns it off)
+    _model: pin.Model = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise ValueError(f"unknown drive mode {self.mode!r}; allowed: {', '.join(MODES)}")
+        if not self.dt > 0:
+            raise ValueError(f"time step must be > 0, got {self.dt!r}")
+        acts = self.robot.actuators
+        h = self.dt
+        self.r = np.array([a.r for a in acts])
+        self.R = np.array([a.R for a in acts])
+        self.L = np.array([a.L for a in acts])
+        self.Km = np.array([a.Km for a in acts])
+        self.Kb = np.array([a.Kb for a in acts])
+        armature = np.array([a.armature for a in acts])
+        b_link = np.array([a.link_viscous for a in acts])
+        cp, cn = self.coulomb * np.array([a.link_coulomb for a in acts]).T
+        self._tc_pos, self._tc_neg = cp, cn
+        if self.mode == "voltage":
+            self._g_el = 1.0 / (self.L / h + self.R)            # i⁺ = g_el (L i / h + v − K_b θ̇⁺)
+            b_imp = b_link + self.Km * self.Kb * self._g_el / self.r**2
+        else:
+            b_imp = b_link
+        self._b_imp = b_imp
+        arm_h = armature + h * b_imp
+        # Coulomb regularisation: explicit stability needs h·(T_c / v_s) / armature ≤ 1/2.
+        self._vs = np.maximum(1e-4, 2.0 * h * np.maximum(cp, cn) / arm_h)
+        self._model = self.robot.model.copy()
+        self._model.armature = arm_h
+        v_lim = np.array([a.v_max for a in acts]) if self.v_max is None else np.broadcast_to(self.v_max, self.r.shape).astype(float)
+        self._v_lim = v_lim
+        self._tau_lim = (self.Km * v_lim / (self.R * self.r)) if self.tau_max is None else np.broadcast_to(self.tau_max, self.r.shape).astype(float)
+
+    @property
+    def limit(self) -> np.ndarray:
+        """The drive limit in the controller's units (V or N·m)."""
+        return self._v_lim if self.mode == "voltage" else self._tau_lim
+
+    def to_controller(self, q: np.ndarray) -> np.ndarray:
+        """Link-side angle → controller coordinates (θ_m = q/r in voltage mode, q in torque mode)."""
+        return q / self.r if self.mode == "voltage" else q
+
+    def run(self, controller: Controller, reference: Reference, duration: float,
+            q0: np.ndarray | None = None, qd0: np.ndarray | None = None,
+            disturbance: TorqueFn | None = None, feedforward: TorqueFn | None = None,
+            noise_std: float = 0.0, seed: int = 0, blowup: float = 1e3) -> SimResult:
+        """Simulate ``duration`` seconds.
+
+        disturbance: a load torque d on the link side (positive d opposes positive motion, as the
+        course's d_k does), added to gravity and the other robot efforts.
+        feedforward: a link torque added to the command (converted to volts in voltage mode as
+        v = R r τ / K_m, the voltage that holds τ at rest).
+        noise_std: standard deviation of the position measurement noise, in controller units.
+        blowup: |q − q*| (rad) or |q̇| (rad/s) beyond which the motion is declared divergent.
+        """
+        h = self.dt
+        m = max(1, round(controller.period / h))
+        if abs(m * h - controller.period) > 1e-9 * controller.period + 1e-12:
+            raise ValueError(f"controller period {controller.period} s is not a multiple of the time step {h} s")
+        n_steps = int(round(duration / h))
+        n = self.r.size
+        model, data, aba = self._model, self._model.createData(), pin.aba
+        voltage = self.mode == "voltage"
+        r, Km = self.r, self.Km
+        lim, b_imp = self.limit, self._b_imp
+        scale = 1.0 / r if voltage else np.ones(n)
+        ff_gain = self.R * r / Km if voltage else np.ones(n)  # link torque → holding voltage
+        # Linear per-step coefficients (see the module docstring):
+        #   τ_rhs = c_i·i + c_u·u − B_imp·q̇ − f_c(q̇) − d,   i⁺ = e_i·i + g_el·u − c_q·q̇⁺
+        if voltage:
+            g_el = self._g_el
+            e_i = g_el * self.L / h
+            c_i, c_u, c_q = Km / r * e_i, Km / r * g_el, g_el * self.Kb / r
+        else:
+            c_u = np.ones(n)
+        coulomb = bool(np.any(self._tc_pos) or np.any(self._tc_neg))
+        # regularised Coulomb friction: slope k_f below v_s, then T_c+ (q̇ > 0) or −T_c− (q̇ < 0)
+        tc_neg, tc_pos = -self._tc_neg, self._tc_pos
+        k_f = np.maximum(self._tc_pos, self._tc_neg) / self._vs
+        neg_lim = -lim
+        blow2 = blowup**2
+
+        # the state x = [q, q̇, i] in one array (q, qd, i are views into it), logged in one row
+        x = np.zeros(3 * n)
+        q, qd, i = x[:n], x[n:2 * n], x[2 * n:]
+        q[:] = self.robot.q_home() if q0 is None else q0
+        if qd0 is not None:
+            qd[:] = qd0
+
+        N = n_steps + 1
+        n_ctrl = n_steps // m + 1
+        x_log = np.zeros((N, 3 * n))
+        u_log = np.zeros((n_ctrl, n))
+        demand_log = np.zeros((n_ctrl, n))
+        # the reference and the measurement noise at every control sample, computed at once
+        t_ctrl = np.arange(n_ctrl) * (m * h)
+        ref_q, ref_qd, _ = reference.sample_many(t_ctrl)
+        ref_y, ref_yd = ref_q * scale, ref_qd * scale
+        noise = np.random.default_rng(seed).normal(0.0, noise_std, (n_ctrl, n)) if noise_std > 0 else None
+
+        q_ref, _, _ = reference.sample(-h)
+        controller.reset(n, (q_ref - q) * scale)
+        stable, t_bad, last = True, None, n_steps
+        for k in range(N):
+            if k % m == 0:  # controller sample, command held until the next one
+                t = k * h
+                j = k // m
+                q_ref = ref_q[j]
+                y = q * scale
+                if noise is not None:
+                    y += noise[j]
+                demand = controller.output(t, ref_y[j], ref_yd[j], y, qd * scale)
+                if feedforward is not None:
+                    demand = demand + ff_gain * feedforward(t, q, qd, q_ref)
+                u = np.minimum(np.maximum(demand, neg_lim), lim)
+                controller.commit(u)
+                u_log[j] = u
+                demand_log[j] = demand
+                tau_u = c_u * u
+                if voltage:
+                    i_u = g_el * u
+                e = q_ref - q
+                if not e.dot(e) < blow2:
+                    stable, t_bad, last = False, t, k
+                    break
+            x_log[k] = x
+            if not x.dot(x) < blow2:  # also catches NaN
+                stable, t_bad, last = False, k * h, k
+                break
+            if k == n_steps:
+                break
+            # --- one step of the plant over [t, t + h) -------------------------------------
+            tau_rhs = tau_u - b_imp * qd
+            if voltage:
+                tau_rhs += c_i * i
+            if coulomb:
+                tau_rhs -= np.minimum(np.maximum(qd * k_f, tc_neg), tc_pos)
+            if disturbance is not None:
+                tau_rhs -= disturbance(k * h, q, qd, q_ref)
+            qd += h * aba(model, data, q, qd, tau_rhs)
+            q += h * qd
+            if voltage:
+                i *= e_i
+                i += i_u
+                i -= c_q * qd
+        reason = "" if stable else "the motion diverged (|q̇| or |q* − q| grew without bound)"
+        end = last + 1
+        rows = np.arange(end) // m            # the control sample acting at each step
+        u_steps = u_log[rows]
+        q_all, qd_all, i_all = (x_log[:end, a * n:(a + 1) * n] for a in range(3))
+        if voltage:
+            v = u_steps
+        else:
+            i_all = r * u_steps / Km
+            v = self.R * i_all + self.Kb * qd_all / r
+        tau_m = Km * i_all
+        res = SimResult(self.mode, r, np.arange(end) * h, q_all, qd_all, ref_q[rows], v, i_all,
+                        tau_m, tau_m / r, u_steps, saturated=(u_log != demand_log)[rows], stable=stable,
+                        t_unstable=t_bad, reason=reason)
+        if stable and reference.duration <= res.t[-1] / 2:
+            _check_growth(res)
+        return res
+
+
+def _check_growth(res: SimResult) -> None:
+    """Flag a loop whose error oscillation grows over the run even if it has not blown up yet:
+    with the reference at rest over the second half, the peak deviation over the last quarter
+    exceeds that of the quarter before by 20 %."""
+    e = res.error
+    N = len(e)
+    if N < 40:
+        return
+    q3, q4 = e[N // 2: 3 * N // 4], e[3 * N // 4:]
+    c3 = q3 - q3.mean(axis=0)
+    c4 = q4 - q4.mean(axis=0)
+    a3, a4 = np.max(np.abs(c3), axis=0), np.max(np.abs(c4), axis=0)
+    tol = 1e-6 * (1 + np.max(np.abs(e), axis=0))
+    grow = (a4 > 1.2 * a3) & (a4 > tol)
+    if np.any(grow):
+        j = int(np.flatnonzero(grow)[0])
+        above = np.flatnonzero(np.abs(c4[:, j]) > a3[j])
+        res.stable = False
+        res.t_unstable = float(res.t[3 * N // 4 + (above[0] if above.size else 0)])
+        res.reason = f"the oscillation of joint {j + 1} grows (unstable loop)"

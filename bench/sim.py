@@ -1,0 +1,68 @@
+"""Simulator speed: µs per simulated step and wall time of 2 s at 1 kHz (PID, voltage mode),
+beside a bare pinocchio loop (PD torque + aba + semi-implicit Euler) run in the same process.
+
+    python bench/sim.py [--repeat 5]
+
+Prints, per robot, the best-of-N times and the ratio ours / bare. Ratios, not absolute times,
+are what compare across runs: these machines are noisy.
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+import pinocchio as pin
+
+from app.control import make_controller
+from app.physics.robot import load_robot
+from app.physics.simulator import Simulator
+from app.references import Step
+
+DT = 1e-3
+SECONDS = 2.0
+
+
+def bare_loop(robot, steps: int) -> float:
+    model = robot.model.copy()
+    model.armature = np.array([a.armature for a in robot.actuators])
+    data = model.createData()
+    q = robot.q_home().copy()
+    v = np.zeros(robot.nq)
+    q_ref = q + 0.1
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        tau = 100.0 * (q_ref - q) - 10.0 * v
+        a = pin.aba(model, data, q, v, tau)
+        v = v + DT * a
+        q = q + DT * v
+    return time.perf_counter() - t0
+
+
+def ours(robot, steps: int) -> float:
+    sim = Simulator(robot, mode="voltage", dt=DT)
+    n = robot.nq
+    q0 = robot.q_home()
+    q1 = q0 + np.array([a.r for a in robot.actuators]) * 5.0
+    ctrl = make_controller("pid", DT, Kp=np.full(n, 5.0), Ki=np.full(n, 20.0), Kd=np.full(n, 0.1))
+    t0 = time.perf_counter()
+    sim.run(ctrl, Step(q0, q1), steps * DT, q0=q0)
+    return time.perf_counter() - t0
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    steps = int(SECONDS / DT)
+    print(f"{'robot':<10}{'bare µs/step':>14}{'ours µs/step':>14}{'ratio':>8}{'2 s ours (ms)':>16}")
+    for name in ("pendulum", "planar2r", "puma560"):
+        robot = load_robot(name)
+        bare_loop(robot, 200), ours(robot, 200)  # warm up
+        b = min(bare_loop(robot, steps) for _ in range(args.repeat))
+        o = min(ours(robot, steps) for _ in range(args.repeat))
+        print(f"{name:<10}{b / steps * 1e6:>14.2f}{o / steps * 1e6:>14.2f}{o / b:>8.2f}{o * 1e3:>16.1f}")
+
+
+if __name__ == "__main__":
+    main()
