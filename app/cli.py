@@ -27,13 +27,13 @@ def _print_summary(out: dict) -> None:
     print(f"joint-step  robot={p['robot']}  joint={p['joint']}  controller={p['controller']}")
     print(f"  ({p['convention']})")
     for k in ("Kp", "Kd", "Ki", "r", "J_eff", "B_eff", "Km", "Kb", "R", "L", "Jm", "Bm", "step", "d0"):
-        print(f"  {k:<14}{p[k]:.6g}")
+        print(f"  {k:<16}{p[k]:.6g}")
     print("simulated (nonlinear robot + motors):")
     for k, v in m.items():
-        print(f"  {k:<14}{v if not isinstance(v, float) else f'{v:.6g}'}")
+        print(f"  {k:<16}{v if not isinstance(v, float) else f'{v:.6g}'}")
     print("predicted (linear single-joint model):")
     for k, v in pr.items():
-        print(f"  {k:<14}{v}")
+        print(f"  {k:<16}{v}")
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -53,7 +53,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         return 2
     if "r" in values:
         exp = experiments.replace(exp, robot=experiments.with_gear(exp.robot, exp.joint, values["r"]))
-    out = experiments.run_joint_step(exp)
+    out = experiments.run_joint_step(exp).to_dict()
     if args.json:
         json.dump(_plain(out), sys.stdout, indent=2, allow_nan=False, ensure_ascii=False)
         print()

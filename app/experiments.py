@@ -57,9 +57,14 @@ def default_gains(actuator, J_eff: float, controller: str) -> tuple[float, float
     integral corner five times below ω_n (well inside the Routh bound K_i < 2 ζ ω_n K_p)."""
     wn = max(30.0, actuator.B_eff / J_eff)
     Kp = wn**2 * J_eff * actuator.R / actuator.Km
-    Kd = linear.kd_for_critical_damping(actuator, J_eff, Kp)
+    Kd = critical_kd(actuator, J_eff, Kp)
     Ki = Kp * wn / 5 if controller == "pid" else 0.0
     return Kp, Kd, Ki
+
+
+def critical_kd(actuator, J_eff: float, Kp: float) -> float:
+    """K_d for ζ = 1 (0 when K_p = 0 or when B_eff alone overdamps)."""
+    return linear.kd_for_critical_damping(actuator, J_eff, Kp).value if Kp > 0 else 0.0
 
 
 def with_gear(robot: Robot, joint: int, r: float) -> Robot:
@@ -86,7 +91,7 @@ def resolve(exp: JointStep) -> tuple[JointStep, list[linear.JointLoop]]:
         Kp, Kd, Ki = default_gains(act, J, exp.controller)
         if k == exp.joint:
             Kp = Kp if exp.Kp is None else exp.Kp
-            Kd = linear.kd_for_critical_damping(act, J, Kp) if exp.Kd is None else exp.Kd
+            Kd = critical_kd(act, J, Kp) if exp.Kd is None else exp.Kd
             if exp.controller == "pid":
                 wn = math.sqrt(Kp * act.Km / (act.R * J)) if Kp > 0 else 0.0
                 Ki = Kp * wn / 5 if exp.Ki is None else exp.Ki
@@ -158,8 +163,26 @@ def metrics(exp: JointStep, res: SimResult, q_before: float) -> dict:
     return out
 
 
-def run_joint_step(exp: JointStep) -> dict:
-    """The whole experiment as one JSON-ready dict: params, metrics, prediction."""
+@dataclass(frozen=True)
+class JointStepResult:
+    """Everything one run of the experiment produced: the resolved experiment, the loop of the
+    stepped joint (linear model), the simulation (t = 0 at the step) and the numbers."""
+
+    exp: JointStep
+    loop: linear.JointLoop
+    sim: SimResult
+    q_before: float
+    d0: float
+    params: dict
+    metrics: dict
+    prediction: dict
+
+    def to_dict(self) -> dict:
+        return {"params": self.params, "metrics": self.metrics, "prediction": self.prediction}
+
+
+def run_joint_step(exp: JointStep) -> JointStepResult:
+    """Resolve the defaults, simulate the robot, predict with the linear model."""
     exp, loops = resolve(exp)
     k = exp.joint
     act = exp.robot.actuators[k]
@@ -176,8 +199,8 @@ def run_joint_step(exp: JointStep) -> dict:
         "step": exp.step, "step_link_rad": act.r * exp.step, "d0": d0, "v_max": act.v_max,
         "duration": exp.duration, "period": exp.period, "dt": exp.dt, "coulomb": exp.coulomb,
     }
-    return {"params": params, "metrics": metrics(exp, res, q_before),
-            "prediction": linear.prediction(loop, d0=d0, step=exp.step)}
+    return JointStepResult(exp, loop, res, q_before, d0, params, metrics(exp, res, q_before),
+                           linear.prediction(loop, d0=d0, step=exp.step))
 
 
 def load(robot: str, **kw) -> JointStep:

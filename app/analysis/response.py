@@ -1,5 +1,5 @@
 """Responses of one joint's loop, as data for figures: step, Bode, root locus; and the JSON
-prediction. Same coordinates as app.analysis.linear (motor side, θ = θ_m [rad], u = v [V]).
+prediction. Same coordinates as app.analysis.joint_loop (motor side, θ = θ_m [rad], u = v [V]).
 """
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
-from app.analysis.linear import (
+from app.analysis.joint_loop import (
     JointLoop,
     characteristic_affine,
     axis_crossings,
@@ -51,11 +51,11 @@ class StepMetrics:
 
 def _time_vector(poles: np.ndarray, stable: bool) -> np.ndarray:
     """0 … t_end with t_end = 8/|Re p| of the slowest pole (stable: the slowest mode has
-    decayed to e^-8), or 6/Re p of the fastest-growing one; the step resolves the fastest
-    non-stiff pole (|p| < 1000 × the slowest) within 2000 … 20000 points. A stiff pole (the
-    electrical one) is left unresolved: a linear step response is exact at the samples."""
+    decayed to e^-8), or 6/Re p of the fastest-growing one. The step is a tenth of the fastest
+    non-stiff time constant (|p| < 1000 × the slowest), within 2000 … 20000 points; a stiff
+    pole (the electrical one) is left unresolved: a linear step response is exact at the samples."""
     mags = np.abs(poles)
-    nonzero = mags[mags > 0]
+    nonzero = mags[mags > 1e-9 * mags.max()]  # a rounded root at the origin counts as 0
     w_lo = nonzero.min() if nonzero.size else 1.0
     w_hi = nonzero[nonzero < 1e3 * w_lo].max() if nonzero.size else 1.0
     growth = float(np.max(poles.real))
@@ -66,7 +66,7 @@ def _time_vector(poles: np.ndarray, stable: bool) -> np.ndarray:
     else:  # marginal: some periods of the slowest mode
         t_end = 40.0 / w_lo
     t_end = min(t_end, 2000.0 / w_lo)
-    dt = float(np.clip(0.02 / w_hi, t_end / _MAX_POINTS, t_end / _MIN_POINTS))
+    dt = float(np.clip(0.1 / w_hi, t_end / _MAX_POINTS, t_end / _MIN_POINTS))
     return np.linspace(0.0, t_end, int(round(t_end / dt)) + 1)
 
 
@@ -101,7 +101,7 @@ def step_metrics(loop: JointLoop, step: float = 1.0, T: np.ndarray | None = None
 # --- Bode ------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class BodeData:
-    """Open loop L(jω) broken at the plant input (app.analysis.linear.open_loop).
+    """Open loop L(jω) broken at the plant input (joint_loop.open_loop).
 
     omega [rad/s]; mag = |L|; mag_db; phase_deg unwrapped, placed so that it starts near −90°
     per open-loop integrator. gm: gain margin as a ratio, pm [deg]; wcg: phase-crossover
@@ -125,6 +125,8 @@ def _count_origin_roots(p: np.ndarray) -> int:
 
 
 def bode_data(loop: JointLoop, omega: np.ndarray | None = None) -> BodeData:
+    """omega=None: 600 log-spaced points two decades beyond the open loop's corner
+    frequencies. Raises ValueError for a zero controller (nothing to draw)."""
     L = open_loop(loop)
     num, den = L.num[0][0], L.den[0][0]
     if not np.any(num):
@@ -139,7 +141,11 @@ def bode_data(loop: JointLoop, omega: np.ndarray | None = None) -> BodeData:
     phase = np.unwrap(np.asarray(fr.phase, dtype=float))
     start = -0.5 * math.pi * (_count_origin_roots(den) - _count_origin_roots(num))
     phase -= 2 * math.pi * round((phase[0] - start) / (2 * math.pi))
-    gm, pm, _, wpc, wgc, _ = ct.stability_margins(L)
+    # margins on L with common roots at the origin cancelled (K_p = 0 gives L = K_d s P):
+    # the same L(jω) for ω > 0, without the 0/0 that stability_margins would meet at ω = 0
+    common = min(_count_origin_roots(num), _count_origin_roots(den))
+    reduced = ct.tf(num[: num.size - common], den[: den.size - common]) if common else L
+    gm, pm, _, wpc, wgc, _ = ct.stability_margins(reduced)
     return BodeData(
         omega=np.asarray(fr.omega, dtype=float),
         mag=mag,
@@ -206,7 +212,8 @@ def _natural_gain(a0: np.ndarray, a1: np.ndarray) -> float:
 
 def root_locus(loop: JointLoop, gain: str = "Kp", gains: np.ndarray | None = None,
                points: int = 300) -> RootLocus:
-    """gains=None: `points` log-spaced gains two decades either side of the special gains."""
+    """gains=None: `points` log-spaced gains two decades either side of the special gains;
+    given gains are used as they are, with 0 and the special gains added, negative ones dropped."""
     a0, a1 = characteristic_affine(loop, gain)
     value = getattr(loop, gain)
     crossings = [(k, w) for k, w in axis_crossings(loop, gain) if k > 0]
@@ -223,7 +230,7 @@ def root_locus(loop: JointLoop, gain: str = "Kp", gains: np.ndarray | None = Non
     centroid = float((start.sum() - ends.sum()).real / excess) if excess > 0 else None
     angles = [180.0 * (2 * q + 1) / excess for q in range(excess)]
     # = closed_loop_poles(loop), except that a K_i locus keeps the integrator's pole when K_i = 0
-    current = np.sort_complex(np.roots(np.polyadd(a0, value * np.pad(a1, (a0.size - a1.size, 0)))))
+    current = np.sort_complex(np.roots(np.polyadd(a0, value * a1)).astype(complex))
     return RootLocus(gain, np.asarray(locus.gains, dtype=float), np.asarray(locus.loci),
                      crossings, breakaways, start, ends, centroid, angles, current)
 

@@ -89,6 +89,7 @@ class PID(Controller):
         for name in ("Kp", "Ki", "Kd", "tau") + (("Tt",) if self.Tt is not None else ()):
             joint_vector(name, getattr(self, name), n)
         self.integral = np.zeros(n)
+        self._TKi = self.period * self.Ki
         self._e_prev = joint_vector("e0", 0.0 if e0 is None else e0, n)
         self._d_prev = np.zeros(n)
         self._pending = None
@@ -97,12 +98,14 @@ class PID(Controller):
                y: np.ndarray, y_dot: np.ndarray) -> np.ndarray:
         if self.integral is None:
             raise reset_first(self)
-        e = np.asarray(y_ref, float) - y
+        e = y_ref - y
         if self.derivative == "measurement":
-            d = -self.Kd * np.asarray(y_dot, float)
+            u = self.Kp * e + self.integral
+            d = None
+            u -= self.Kd * y_dot
         else:
             d = filtered_difference(self.Kd, self.tau, self.period, e, self._e_prev, self._d_prev)
-        u = self.Kp * e + self.integral + d
+            u = self.Kp * e + self.integral + d
         self._pending = (e, d, u)
         return u
 
@@ -110,16 +113,16 @@ class PID(Controller):
         if self._pending is None:
             return
         e, d, u = self._pending
-        u_applied = np.asarray(u_applied, float)
-        step = self.period * self.Ki * e
+        step = self._TKi * e
         if self.antiwindup == "clamp":
             tol = 1e-9 * (1.0 + np.abs(u))
             pushes_further = ((u - u_applied > tol) & (step > 0)) | ((u_applied - u > tol) & (step < 0))
             step = np.where(pushes_further, 0.0, step)
         elif self.antiwindup == "backcalc":
             step = step + self.period * (u_applied - u) / self.Tt
-        self.integral = self.integral + step
-        self._e_prev, self._d_prev = e, d
+        self.integral += step
+        if d is not None:
+            self._e_prev, self._d_prev = e, d
         self._pending = None
 
     def transfer_function(self) -> ct.TransferFunction:

@@ -1,4 +1,4 @@
-"""A robot = a URDF (links: geometry, inertials, limits) + a YAML file (actuators, poses, provenance).
+"""A robot = a URDF (links: geometry, inertials, limits) + a YAML file (actuators, poses, …).
 
 Both files are checked before use, and every refusal names the file and the link or field: a
 moving link without inertial, with a non-positive mass or with a non-physical inertia tensor
@@ -75,7 +75,8 @@ class Robot:
 
     def __post_init__(self) -> None:
         if len(self.actuators) != self.model.nv:
-            raise ValueError(f"{self.name}: {len(self.actuators)} actuators for {self.model.nv} joints")
+            raise ValueError(f"{self.name}: {len(self.actuators)} actuators "
+                             f"for {self.model.nv} joints")
         if not all(isinstance(a, Actuator) for a in self.actuators):
             raise TypeError(f"{self.name}: actuators must be Actuator instances")
 
@@ -90,7 +91,7 @@ class Robot:
         """The same links with other motors (e.g. a lesson's slider on r or K_m)."""
         return replace(self, actuators=tuple(actuators))
 
-    # --- dynamics of the links: D(q) q̈ + C(q, q̇) q̇ + g(q) = τ -------------------------------
+    # --- dynamics of the links: D(q) q̈ + C(q, q̇) q̇ + g(q) = τ ---------------------------
     def _data(self) -> pin.Data:
         data = getattr(self._local, "data", None)
         if data is None:
@@ -169,7 +170,7 @@ class Robot:
         return data.oMf[self.model.getFrameId(self.ee_frame)].translation.copy()
 
     def jacobian(self, q: np.ndarray) -> np.ndarray:
-        """J(q), 6 x n at ee_frame, LOCAL_WORLD_ALIGNED: rows (ẋ, ẏ, ż, ω_x, ω_y, ω_z) in world axes."""
+        """J(q), 6 x n at ee_frame, LOCAL_WORLD_ALIGNED: rows ẋ, ẏ, ż, ω_x, ω_y, ω_z (world axes)."""
         return pin.computeFrameJacobian(self.model, self._data(), _vec(q),
                                         self.model.getFrameId(self.ee_frame),
                                         pin.LOCAL_WORLD_ALIGNED).copy()
@@ -189,7 +190,8 @@ def load_robot(name_or_path: str | Path) -> Robot:
     if isinstance(name_or_path, str) and "/" not in text and not text.endswith((".yaml", ".yml")):
         path = ROBOTS_DIR / f"{text}.yaml"
         if not path.is_file():
-            raise RobotFileError(f"{_show(path)}: no such robot (known: {', '.join(list_robots())})")
+            known = ", ".join(list_robots())
+            raise RobotFileError(f"{_show(path)}: no such robot (known: {known})")
     else:
         path = Path(name_or_path)
     return _load(path.resolve())
@@ -204,7 +206,18 @@ def _show(path: Path) -> str:
 
 
 class _Loader(yaml.SafeLoader):
-    """YAML 1.1 reads 2e-4 (no dot) as text; robot files mean a number."""
+    """Safe YAML that refuses duplicate keys (PyYAML keeps the last one silently) and reads
+    2e-4 as a number (YAML 1.1 wants a dot, 2.0e-4, and reads 2e-4 as text)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(None, None, f"duplicate key {key!r}",
+                                                        key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep)
 
 
 _Loader.add_implicit_resolver(
@@ -215,8 +228,10 @@ _TOP_REQUIRED = ("name", "title", "urdf", "ee_frame", "home", "poses", "actuator
 _TOP_OPTIONAL = ("poses_beyond_limits", "provenance")
 _ACT_REQUIRED = ("joint", "Jm", "Bm", "R", "L", "Km", "Kb", "v_max")
 _ACT_OPTIONAL = ("G", "r", "Tc", "illustrative")
+_ACT_NUMBERS = ("Jm", "G", "r", "Bm", "Tc", "R", "L", "Km", "Kb", "v_max")
 _POSITIVE = ("Jm", "R", "L", "Km", "Kb", "v_max")
-_PI_EXPR = re.compile(r"^\s*([+-]?)\s*(?:(\d+(?:\.\d*)?)\s*\*\s*)?pi\s*(?:/\s*(\d+(?:\.\d*)?))?\s*$")
+_NUM = r"(\d+(?:\.\d*)?)"
+_PI_EXPR = re.compile(rf"^\s*([+-]?)\s*(?:{_NUM}\s*\*\s*)?pi\s*(?:/\s*{_NUM})?\s*$")
 
 
 @functools.lru_cache(maxsize=None)
@@ -234,6 +249,9 @@ def _load(path: Path) -> Robot:
     for key in ("name", "title", "urdf", "ee_frame", "home", "provenance"):
         if key in doc and not isinstance(doc[key], str):
             raise RobotFileError(f"{shown}: {key}: must be a string, got {doc[key]!r}")
+    if doc["name"] != path.stem:
+        raise RobotFileError(f"{shown}: name: must be the file's name '{path.stem}' "
+                             f"(robots are found by file name), got {doc['name']!r}")
 
     urdf_path = (path.parent / doc["urdf"]).resolve()
     if not urdf_path.is_file():
@@ -247,12 +265,14 @@ def _load(path: Path) -> Robot:
     joint_names = tuple(model.names[1:])
 
     if not model.existFrame(doc["ee_frame"]):
-        raise RobotFileError(f"{shown}: ee_frame: no frame '{doc['ee_frame']}' in {_show(urdf_path)}")
+        raise RobotFileError(f"{shown}: ee_frame: no frame '{doc['ee_frame']}' "
+                             f"in {_show(urdf_path)}")
     actuators = _actuators(doc["actuators"], joint_names, shown)
     lower, upper = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
     poses = _poses(doc, joint_names, lower, upper, shown)
     if doc["home"] not in poses:
-        raise RobotFileError(f"{shown}: home: '{doc['home']}' is not one of poses ({', '.join(poses)})")
+        raise RobotFileError(f"{shown}: home: '{doc['home']}' is not one of the poses "
+                             f"({', '.join(poses)})")
     for arr in (lower, upper, *poses.values()):
         arr.flags.writeable = False
     return Robot(name=doc["name"], title=doc["title"], source=path, urdf_path=urdf_path,
@@ -277,7 +297,8 @@ def _number(value: Any, where: str, rule: str = "") -> float:
     if ok:
         ok = {"": True, "> 0": value > 0, ">= 0": value >= 0, "<= 0": value <= 0}[rule]
     if not ok:
-        raise RobotFileError(f"{where}: must be a number{' ' + rule if rule else ''}, got {value!r}")
+        rule = f" {rule}" if rule else ""
+        raise RobotFileError(f"{where}: must be a number{rule}, got {value!r}")
     return float(value)
 
 
@@ -286,46 +307,45 @@ def _actuators(raw: Any, joint_names: tuple[str, ...], shown: str) -> tuple[Actu
         count = len(raw) if isinstance(raw, list) else "no list of"
         raise RobotFileError(f"{shown}: actuators: {count} entries for {len(joint_names)} movable "
                              f"joints ({', '.join(joint_names)}); give one per joint in that order")
-    out = []
-    for i, (entry, expected) in enumerate(zip(raw, joint_names)):
-        where = f"{shown}: actuators[{i}]"
-        if not isinstance(entry, dict):
-            raise RobotFileError(f"{where}: must be a mapping, got {entry!r}")
-        _check_keys(entry, _ACT_REQUIRED, _ACT_OPTIONAL, where)
-        joint = entry["joint"]
-        if joint not in joint_names:
-            raise RobotFileError(f"{where}.joint: no movable joint {joint!r} in the URDF "
-                                 f"(movable joints: {', '.join(joint_names)})")
-        if joint != expected:
-            raise RobotFileError(f"{where}.joint: expected '{expected}' (actuators follow the URDF "
-                                 f"chain order {', '.join(joint_names)}), got {joint!r}")
-        values = {k: _number(entry[k], f"{where}.{k}", "> 0" if k in _POSITIVE else ">= 0")
-                  for k in _ACT_REQUIRED[1:]}
-        if ("G" in entry) == ("r" in entry):
-            raise RobotFileError(f"{where}: give exactly one of G (= θ_m/q) or r (= q/θ_m)")
-        if "G" in entry:
-            G = _number(entry["G"], f"{where}.G")
-            if abs(G) < 1:
-                raise RobotFileError(f"{where}.G: |G| = θ_m/q must be >= 1 (a reduction), got {G!r}")
-            values["r"] = 1.0 / abs(G)
-        else:
-            values["r"] = _number(entry["r"], f"{where}.r", "> 0")
-        tc = entry.get("Tc", [0.0, 0.0])
-        if not isinstance(tc, list) or len(tc) != 2:
-            raise RobotFileError(f"{where}.Tc: must be [Tc+, Tc-] (motor side, N m), got {tc!r}")
-        tau_c_pos = _number(tc[0], f"{where}.Tc[0]", ">= 0")
-        tau_c_neg = _number(tc[1], f"{where}.Tc[1]", "<= 0")
-        illustrative = entry.get("illustrative", [])
-        known = (*_ACT_REQUIRED[1:], *_ACT_OPTIONAL[:-1])
-        if not isinstance(illustrative, list) or any(f not in known for f in illustrative):
-            raise RobotFileError(f"{where}.illustrative: must be a list of field names among "
-                                 f"{', '.join(known)}, got {illustrative!r}")
-        try:
-            out.append(Actuator(**values, tau_c_pos=tau_c_pos, tau_c_neg=tau_c_neg,
-                                illustrative=bool(illustrative)))
-        except ValueError as exc:
-            raise RobotFileError(f"{where} (joint '{joint}'): {exc}") from None
-    return tuple(out)
+    return tuple(_actuator(entry, f"{shown}: actuators[{i}]", joint_names, i)
+                 for i, entry in enumerate(raw))
+
+
+def _actuator(entry: Any, where: str, joint_names: tuple[str, ...], i: int) -> Actuator:
+    if not isinstance(entry, dict):
+        raise RobotFileError(f"{where}: must be a mapping, got {entry!r}")
+    _check_keys(entry, _ACT_REQUIRED, _ACT_OPTIONAL, where)
+    joint = entry["joint"]
+    if joint not in joint_names:
+        raise RobotFileError(f"{where}.joint: no movable joint {joint!r} in the URDF "
+                             f"(movable joints: {', '.join(joint_names)})")
+    if joint != joint_names[i]:
+        raise RobotFileError(f"{where}.joint: expected '{joint_names[i]}' (actuators follow the "
+                             f"URDF chain order {', '.join(joint_names)}), got {joint!r}")
+    values = {k: _number(entry[k], f"{where}.{k}", "> 0" if k in _POSITIVE else ">= 0")
+              for k in _ACT_REQUIRED[1:]}
+    if ("G" in entry) == ("r" in entry):
+        raise RobotFileError(f"{where}: give exactly one of G (= θ_m/q) or r (= q/θ_m)")
+    if "G" in entry:
+        G = _number(entry["G"], f"{where}.G")
+        if abs(G) < 1:
+            raise RobotFileError(f"{where}.G: |G| = θ_m/q must be >= 1 (a reduction), got {G!r}")
+        values["r"] = 1.0 / abs(G)
+    else:
+        values["r"] = _number(entry["r"], f"{where}.r", "> 0")
+    tc = entry.get("Tc", [0.0, 0.0])
+    if not isinstance(tc, list) or len(tc) != 2:
+        raise RobotFileError(f"{where}.Tc: must be [Tc+, Tc-] (motor side, N m), got {tc!r}")
+    illustrative = entry.get("illustrative", [])
+    if not isinstance(illustrative, list) or any(f not in _ACT_NUMBERS for f in illustrative):
+        raise RobotFileError(f"{where}.illustrative: must be a list of field names among "
+                             f"{', '.join(_ACT_NUMBERS)}, got {illustrative!r}")
+    try:
+        return Actuator(**values, tau_c_pos=_number(tc[0], f"{where}.Tc[0]", ">= 0"),
+                        tau_c_neg=_number(tc[1], f"{where}.Tc[1]", "<= 0"),
+                        illustrative=bool(illustrative))
+    except ValueError as exc:
+        raise RobotFileError(f"{where} (joint '{joint}'): {exc}") from None
 
 
 def _angle(value: Any, where: str) -> float:
@@ -346,10 +366,12 @@ def _poses(doc: dict, joint_names: tuple[str, ...], lower: np.ndarray, upper: np
            shown: str) -> dict[str, np.ndarray]:
     raw, n = doc["poses"], len(joint_names)
     if not isinstance(raw, dict) or not raw:
-        raise RobotFileError(f"{shown}: poses: must be a mapping name -> [q_1 .. q_{n}], got {raw!r}")
+        raise RobotFileError(f"{shown}: poses: must be a mapping name -> [q_1 .. q_{n}], "
+                             f"got {raw!r}")
     beyond = doc.get("poses_beyond_limits", [])
     if not isinstance(beyond, list) or any(b not in raw for b in beyond):
-        raise RobotFileError(f"{shown}: poses_beyond_limits: must list names of poses, got {beyond!r}")
+        raise RobotFileError(f"{shown}: poses_beyond_limits: must list names of poses, "
+                             f"got {beyond!r}")
     poses = {}
     for name, values in raw.items():
         where = f"{shown}: poses.{name}"
@@ -426,23 +448,26 @@ def _check_urdf(path: Path) -> tuple[Visual, ...]:
         name, kind = joint.get("name"), joint.get("type")
         where = f"{shown}: joint '{name}'"
         parent, child = joint.find("parent"), joint.find("child")
-        if parent is None or child is None or parent.get("link") not in links \
-                or child.get("link") not in links:
-            raise RobotFileError(f"{where}: needs <parent link=...> and <child link=...> naming links")
+        ends = [e.get("link") if e is not None else None for e in (parent, child)]
+        if any(e not in links for e in ends):
+            raise RobotFileError(f"{where}: needs <parent link=...> and <child link=...> "
+                                 f"naming links of the file, got {ends}")
         if kind not in (*_MOVABLE, "fixed"):
             raise RobotFileError(f"{where}: type '{kind}' is not supported "
                                  f"(use revolute or prismatic with <limit>, or fixed)")
         if kind in _MOVABLE:
             limit = joint.find("limit")
-            lo, hi = (_floats(limit.get(k) if limit is not None else None, 1, f"{where}: limit {k}")[0]
+            limit = {} if limit is None else limit.attrib
+            lo, hi = (_floats(limit.get(k), 1, f"{where}: limit {k}")[0]
                       for k in ("lower", "upper"))
             if not lo < hi:
                 raise RobotFileError(f"{where}: limit lower must be < upper, got {lo!r}, {hi!r}")
-        children.setdefault(parent.get("link"), []).append((name, kind, child.get("link")))
+        children.setdefault(ends[0], []).append((name, kind, ends[1]))
 
-    def check_body(link: str, moved_by: str) -> None:
-        """The links rigidly attached to `link` form one moving body: each inertial in it must
-        be physical, and at least one must be there; links further down are checked on the way."""
+    def check_body(link: str, moved_by: str | None) -> None:
+        """`link` and the links fixed to it form one body, moved by joint `moved_by` (None: the
+        fixed base, whose inertia does not matter). A moving body needs an inertial, and each
+        inertial in it must be physical; the bodies further down are checked on the way."""
         body, stack = [], [link]
         while stack:
             name = stack.pop()
@@ -452,6 +477,8 @@ def _check_urdf(path: Path) -> tuple[Visual, ...]:
                     stack.append(child)
                 else:
                     check_body(child, joint)
+        if moved_by is None:
+            return
         with_inertial = [n for n in body if links[n].find("inertial") is not None]
         if not with_inertial:
             raise RobotFileError(f"{shown}: link '{link}': moved by joint '{moved_by}' but has no "
@@ -460,18 +487,10 @@ def _check_urdf(path: Path) -> tuple[Visual, ...]:
             _check_inertial(links[name], f"{shown}: link '{name}'")
 
     is_child = {c for kids in children.values() for _, _, c in kids}
-    for root_link in (n for n in links if n not in is_child):
-        for joint, kind, child in _walk_fixed(root_link, children):
-            check_body(child, joint)
+    for root_link in links:
+        if root_link not in is_child:
+            check_body(root_link, None)
     return _visuals(root, links, shown)
-
-
-def _walk_fixed(link: str, children: dict) -> list[tuple[str, str, str]]:
-    """The movable joints that hang directly off the fixed base (through fixed joints)."""
-    out = []
-    for joint, kind, child in children.get(link, []):
-        out += _walk_fixed(child, children) if kind == "fixed" else [(joint, kind, child)]
-    return out
 
 
 def _visuals(root: ET.Element, links: dict[str, ET.Element], shown: str) -> tuple[Visual, ...]:
@@ -487,8 +506,8 @@ def _visuals(root: ET.Element, links: dict[str, ET.Element], shown: str) -> tupl
             geometry = visual.find("geometry")
             shape = geometry[0] if geometry is not None and len(geometry) else None
             if shape is None or shape.tag not in ("box", "cylinder", "sphere"):
-                raise RobotFileError(f"{where}: only box, cylinder and sphere geometry is supported "
-                                     f"(no meshes: the browser loads no mesh files), got "
+                raise RobotFileError(f"{where}: only box, cylinder and sphere geometry is "
+                                     f"supported (no meshes: the browser loads no mesh files), got "
                                      f"{shape.tag if shape is not None else 'nothing'}")
             if shape.tag == "box":
                 size = _floats(shape.get("size"), 3, f"{where} box size")

@@ -150,7 +150,8 @@ class Simulator:
         feedforward: a link torque added to the command (converted to volts in voltage mode as
         v = R r τ / K_m, the voltage that holds τ at rest).
         noise_std: standard deviation of the position measurement noise, in controller units.
-        blowup: |q − q*| (rad) or |q̇| (rad/s) beyond which the motion is declared divergent.
+        blowup: the norm of the state [q, q̇, i] (rad, rad/s, A) beyond which the motion is
+        declared divergent.
         """
         h = self.dt
         m = max(1, round(controller.period / h))
@@ -209,21 +210,21 @@ class Simulator:
                 if noise is not None:
                     y += noise[j]
                 demand = controller.output(t, ref_y[j], ref_yd[j], y, qd * scale)
-                if feedforward is not None:
-                    demand = demand + ff_gain * feedforward(t, q, qd, q_ref)
-                u = np.minimum(np.maximum(demand, neg_lim), lim)
-                controller.commit(u)
+                if feedforward is None:
+                    u = np.minimum(np.maximum(demand, neg_lim), lim)
+                    controller.commit(u)
+                else:  # the controller is told only its own share of what was applied
+                    ff = ff_gain * feedforward(t, q, qd, q_ref)
+                    demand = demand + ff
+                    u = np.minimum(np.maximum(demand, neg_lim), lim)
+                    controller.commit(u - ff)
                 u_log[j] = u
                 demand_log[j] = demand
                 tau_u = c_u * u
                 if voltage:
                     i_u = g_el * u
-                e = q_ref - q
-                if not e.dot(e) < blow2:
-                    stable, t_bad, last = False, t, k
-                    break
             x_log[k] = x
-            if not x.dot(x) < blow2:  # also catches NaN
+            if not x.dot(x) < blow2:  # |q|, |q̇| or |i| beyond bound; also catches NaN
                 stable, t_bad, last = False, k * h, k
                 break
             if k == n_steps:
@@ -242,7 +243,7 @@ class Simulator:
                 i *= e_i
                 i += i_u
                 i -= c_q * qd
-        reason = "" if stable else "the motion diverged (|q̇| or |q* − q| grew without bound)"
+        reason = "" if stable else "the motion diverged (the state [q, q̇, i] grew without bound)"
         end = last + 1
         rows = np.arange(end) // m            # the control sample acting at each step
         u_steps = u_log[rows]

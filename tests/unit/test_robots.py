@@ -3,11 +3,13 @@ from __future__ import annotations
 
 import concurrent.futures
 import math
+import runpy
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
+from app import ROBOTS_DIR
 from app.physics.robot import RobotFileError, load_robot, list_robots
 
 PI = math.pi
@@ -63,6 +65,11 @@ def test_puma_friction_and_limits_as_published(puma):
     assert np.array_equal(puma.q_lower, -puma.q_upper)
     assert puma.poses["qr"] == pytest.approx([0, PI / 2, -PI / 2, 0, 0, 0], abs=1e-15)
     assert puma.model.armature == pytest.approx(np.zeros(6), abs=0)   # links only
+
+
+def test_committed_puma_urdf_is_the_generator_output():
+    generator = runpy.run_path(str(ROBOTS_DIR / "make_puma560.py"))   # not __main__: no write
+    assert (ROBOTS_DIR / "puma560.urdf").read_text(encoding="utf-8") == generator["urdf"]()
 
 
 def dh(theta, d, a, alpha):
@@ -190,7 +197,8 @@ def test_pendulum_is_the_textbook_plant(pendulum):
     d11 = 0.03395 + 2.0 * 0.225**2
     for q in (0.0, 0.7, -2.0):
         assert pendulum.mass_matrix([q])[0, 0] == pytest.approx(d11, rel=1e-12)
-        assert pendulum.gravity([q])[0] == pytest.approx(2.0 * GRAV * 0.225 * math.sin(q), abs=1e-12)
+        g = 2.0 * GRAV * 0.225 * math.sin(q)
+        assert pendulum.gravity([q])[0] == pytest.approx(g, abs=1e-12)
     act = pendulum.actuators[0]
     assert act.r == 0.01 and act.illustrative
     assert act.r**2 * d11 < 0.1 * act.Jm        # the gear reduction dominates, as documented
@@ -323,15 +331,28 @@ def test_refuses_bad_actuator_fields(tmp_path, change, fragments):
     refused(write_robot(tmp_path, actuators=(actuator,)), "broken.yaml", *fragments)
 
 
-def test_refuses_bad_yaml_structure(tmp_path):
-    refused(write_robot(tmp_path, actuators=(ACTUATOR, ACTUATOR)), "broken.yaml", "actuators: 2 entries")
-    refused(write_robot(tmp_path, poses=(("down", "[0]"), ("bad", "[2.5]"))), "broken.yaml", "poses.bad[0]",
-            "outside the joint limits")
-    refused(write_robot(tmp_path, poses=(("down", "[0, 1]"),)), "broken.yaml", "poses.down")
-    refused(write_robot(tmp_path, poses=(("down", "[abc]"),)), "broken.yaml", "poses.down[0]")
-    refused(write_robot(tmp_path, ee_frame="gripper"), "broken.yaml", "ee_frame", "gripper")
-    refused(write_robot(tmp_path, extra="colour: red\n"), "broken.yaml", "unknown colour")
-    path = write_robot(tmp_path, poses=(("down", "[0]"), ("bad", "[2.5]")), extra="poses_beyond_limits: [bad]\n")
+@pytest.mark.parametrize("kwargs, fragments", [
+    (dict(actuators=(ACTUATOR, ACTUATOR)), ["actuators: 2 entries"]),
+    (dict(poses=(("down", "[0]"), ("bad", "[2.5]"))), ["poses.bad[0]", "outside the joint limits"]),
+    (dict(poses=(("down", "[0, 1]"),)), ["poses.down: must be a list of 1"]),
+    (dict(poses=(("down", "[abc]"),)), ["poses.down[0]: must be a number"]),
+    (dict(ee_frame="gripper"), ["ee_frame", "gripper"]),
+    (dict(extra="colour: red\n"), ["unknown colour"]),
+    (dict(extra="home: up\n"), ["not valid YAML"]),               # a duplicate key
+])
+def test_refuses_bad_yaml_structure(tmp_path, kwargs, fragments):
+    refused(write_robot(tmp_path, **kwargs), "broken.yaml", *fragments)
+
+
+def test_refuses_a_name_that_is_not_the_file_name(tmp_path):
+    path = write_robot(tmp_path)
+    path.write_text(path.read_text().replace("name: broken", "name: other"))
+    refused(path, "broken.yaml", "name:")
+
+
+def test_a_pose_may_be_declared_beyond_the_limits(tmp_path):
+    path = write_robot(tmp_path, poses=(("down", "[0]"), ("bad", "[2.5]")),
+                       extra="poses_beyond_limits: [bad]\n")
     assert load_robot(path).poses["bad"][0] == 2.5
 
 
