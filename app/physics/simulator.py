@@ -165,14 +165,22 @@ class Simulator:
         lim, b_imp = self.limit, self._b_imp
         scale = 1.0 / r if voltage else np.ones(n)
         ff_gain = self.R * r / Km if voltage else np.ones(n)  # link torque → holding voltage
-        # Linear per-step coefficients (see the module docstring):
-        #   τ_rhs = c_i·i + c_u·u − B_imp·q̇ − f_c(q̇) − d,   i⁺ = e_i·i + g_el·u − c_q·q̇⁺
+        # The step is linear in the state x = [q, q̇, i] but for the rigid body (see the docstring):
+        #   τ_rhs = c_u·u + W x − f_c(q̇) − d,   x⁺ = M x + P q̈ + [0, 0, g_el·u]
+        # with W x = c_i·i − B_imp·q̇ and, from q̇⁺ = q̇ + h q̈, q⁺ = q + h q̇⁺,
+        # i⁺ = e_i·i + g_el·u − c_q·q̇⁺. Three small matrix products replace a dozen vector ops.
+        I = np.eye(n)
+        Z = np.zeros((n, n))
         if voltage:
             g_el = self._g_el
             e_i = g_el * self.L / h
             c_i, c_u, c_q = Km / r * e_i, Km / r * g_el, g_el * self.Kb / r
         else:
-            c_u = np.ones(n)
+            g_el, e_i, c_i, c_u, c_q = np.zeros(n), np.zeros(n), np.zeros(n), np.ones(n), np.zeros(n)
+        W = np.hstack([Z, -np.diag(b_imp), np.diag(c_i)])
+        M = np.block([[I, h * I, Z], [Z, I, Z], [Z, -np.diag(c_q), np.diag(e_i)]])
+        P = np.vstack([h * h * I, h * I, -h * np.diag(c_q)])
+        c_x = np.zeros(3 * n)
         coulomb = bool(np.any(self._tc_pos) or np.any(self._tc_neg))
         # regularised Coulomb friction: slope k_f below v_s, then T_c+ (q̇ > 0) or −T_c− (q̇ < 0)
         tc_neg, tc_pos = -self._tc_neg, self._tc_pos
@@ -221,8 +229,7 @@ class Simulator:
                 u_log[j] = u
                 demand_log[j] = demand
                 tau_u = c_u * u
-                if voltage:
-                    i_u = g_el * u
+                c_x[2 * n:] = g_el * u
             x_log[k] = x
             if not x.dot(x) < blow2:  # |q|, |q̇| or |i| beyond bound; also catches NaN
                 stable, t_bad, last = False, k * h, k
@@ -230,19 +237,12 @@ class Simulator:
             if k == n_steps:
                 break
             # --- one step of the plant over [t, t + h) -------------------------------------
-            tau_rhs = tau_u - b_imp * qd
-            if voltage:
-                tau_rhs += c_i * i
+            tau_rhs = tau_u + W.dot(x)
             if coulomb:
                 tau_rhs -= np.minimum(np.maximum(qd * k_f, tc_neg), tc_pos)
             if disturbance is not None:
                 tau_rhs -= disturbance(k * h, q, qd, q_ref)
-            qd += h * aba(model, data, q, qd, tau_rhs)
-            q += h * qd
-            if voltage:
-                i *= e_i
-                i += i_u
-                i -= c_q * qd
+            x[:] = M.dot(x) + P.dot(aba(model, data, q, qd, tau_rhs)) + c_x
         reason = "" if stable else "the motion diverged (the state [q, q̇, i] grew without bound)"
         end = last + 1
         rows = np.arange(end) // m            # the control sample acting at each step
@@ -263,9 +263,11 @@ class Simulator:
 
 
 def _check_growth(res: SimResult) -> None:
-    """Flag a loop whose error oscillation grows over the run even if it has not blown up yet:
-    with the reference at rest over the second half, the peak deviation over the last quarter
-    exceeds that of the quarter before by 20 %."""
+    """Flag a loop that has not blown up but does not settle either. With the reference at rest
+    over the second half of the run, compare the peak deviation of the error (about its mean) over
+    the last quarter with that over the quarter before: growing by 20 % is an unstable loop;
+    staying above 90 % while large (5 % of the largest error) is a sustained oscillation, as an
+    unstable loop bounded by the drive's saturation shows (a limit cycle)."""
     e = res.error
     N = len(e)
     if N < 40:
@@ -274,11 +276,14 @@ def _check_growth(res: SimResult) -> None:
     c3 = q3 - q3.mean(axis=0)
     c4 = q4 - q4.mean(axis=0)
     a3, a4 = np.max(np.abs(c3), axis=0), np.max(np.abs(c4), axis=0)
-    tol = 1e-6 * (1 + np.max(np.abs(e), axis=0))
-    grow = (a4 > 1.2 * a3) & (a4 > tol)
-    if np.any(grow):
-        j = int(np.flatnonzero(grow)[0])
-        above = np.flatnonzero(np.abs(c4[:, j]) > a3[j])
+    scale = np.max(np.abs(e), axis=0)
+    grow = (a4 > 1.2 * a3) & (a4 > 1e-6 * (1 + scale))
+    sustained = (a4 > 0.9 * a3) & (a4 > 0.05 * scale) & (scale > 0)
+    bad = grow | sustained
+    if np.any(bad):
+        j = int(np.flatnonzero(bad)[0])
+        above = np.flatnonzero(np.abs(c4[:, j]) > 0.9 * a3[j])
         res.stable = False
         res.t_unstable = float(res.t[3 * N // 4 + (above[0] if above.size else 0)])
-        res.reason = f"the oscillation of joint {j + 1} grows (unstable loop)"
+        res.reason = (f"the oscillation of joint {j + 1} grows (unstable loop)" if grow[j] else
+                      f"joint {j + 1} keeps oscillating and never settles (a limit cycle: an unstable loop held by saturation)")

@@ -1,0 +1,263 @@
+"""Headless Chromium for armlab pages: one launch recipe and one meaning of "ready", shared by
+the e2e tests, `armlab shoot` and bench/browser.py.
+
+Readiness is read from the page itself, never from a sleep:
+1. the viser client has connected ("Connecting..." is gone);
+2. the session's status line says "Status: up to date · run N" (the server writes it after it
+   has sent every figure of its N-th computation);
+3. every plotly chart has finished drawing. An init script wraps the global `Plotly.react`
+   (viser calls it for every figure update) to count calls in flight and finished renders per
+   chart, which also gives bench/browser.py its "plot redrawn" event;
+4. every scene node the server sent has a mounted three.js object.
+"""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+CHROMIUM = "/usr/bin/chromium"
+# Playwright's own browser download does not work here; Debian's chromium does, with these flags.
+CHROMIUM_ARGS = (
+    "--no-sandbox",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+)
+VIEWPORT = {"width": 1280, "height": 800}
+
+# The first connection takes ~1 s; the first chart of a session brings plotly.min.js (~4.8 MB)
+# and the first computation runs the simulation, so "ready" gets a generous default.
+CONNECT_TIMEOUT_S = 20.0
+READY_TIMEOUT_S = 90.0
+
+STATUS_RE = re.compile(r"Status:\s*up to date\s*·\s*run\s*(\d+)")
+
+# Console/page messages that are not errors of ours (SwiftShader, deprecations inside viser).
+BENIGN_MESSAGES = (
+    re.compile(r"Software WebGL", re.I),
+    re.compile(r"GL Driver Message"),
+    re.compile(r"GPU stall due to ReadPixels"),
+)
+
+_INSTRUMENT_JS = r"""
+(() => {
+  if (window.__armlab) return;
+  const A = window.__armlab = {calls: 0, done: 0, failed: 0, lastDone: 0};
+  let P;
+  const wrap = (v) => {
+    if (!v || typeof v.react !== "function" || v.__armlabWrapped) return;
+    const orig = v.react;
+    v.react = function (gd, ...rest) {
+      A.calls++;
+      let r;
+      try { r = orig.call(this, gd, ...rest); } catch (e) { A.done++; A.failed++; throw e; }
+      Promise.resolve(r).then(
+        () => { A.done++; A.lastDone = performance.now(); if (gd) gd.__armlabRenders = (gd.__armlabRenders || 0) + 1; },
+        () => { A.done++; A.failed++; });
+      return r;
+    };
+    v.__armlabWrapped = true;
+  };
+  Object.defineProperty(window, "Plotly", {
+    configurable: true, enumerable: true,
+    get() { return P; },
+    set(v) { P = v; wrap(v); },
+  });
+})();
+"""
+
+# Everything "ready" needs, in one snapshot; `minRun` is null for "any run".
+_STATE_JS = r"""
+(minRun) => {
+  const text = document.body ? document.body.innerText : "";
+  const m = text.match(/Status:\s*up to date\s*·\s*run\s*(\d+)/);
+  const run = m ? parseInt(m[1], 10) : null;
+  const A = window.__armlab || {calls: 0, done: 0};
+  const plots = Array.from(document.querySelectorAll(".js-plotly-plot"));
+  const tree = window.__viserSceneTree ? Object.keys(window.__viserSceneTree.getState()) : [];
+  const refs = (window.__viserMutable && window.__viserMutable.nodeRefFromName) || {};
+  const unmounted = tree.filter((n) => n !== "" && !refs[n]);
+  const s = {
+    connecting: text.includes("Connecting..."),
+    computing: text.includes("Status: computing"),
+    run,
+    plotsPending: A.calls - A.done,
+    plots: plots.length,
+    plotsUndrawn: plots.filter((gd) => !gd._fullLayout || !gd.__armlabRenders).length,
+    sinceLastPlot: A.lastDone ? performance.now() - A.lastDone : null,
+    unmounted,
+    status: (text.match(/Status:[^\n]*/) || [null])[0],
+  };
+  s.ready = !s.connecting && run !== null && (minRun === null || run >= minRun)
+    && s.plotsPending === 0 && s.plotsUndrawn === 0 && unmounted.length === 0;
+  return s;
+}
+"""
+
+# Every chart, in page order, with its traces' decoded arrays (plotly keeps numpy arrays as
+# base64 `bdata` in gd.data; gd._fullData holds the decoded typed arrays).
+_PLOTS_JS = r"""
+() => Array.from(document.querySelectorAll(".js-plotly-plot")).map((gd) => {
+  const arr = (a) => (a == null ? null : Array.from(a, (v) => (typeof v === "number" ? v : Number(v))));
+  const L = gd._fullLayout || {};
+  const title = L.title && L.title.text ? L.title.text : "";
+  return {
+    title,
+    renders: gd.__armlabRenders || 0,
+    traces: (gd._fullData || []).map((t) => ({
+      type: t.type, name: t.name || "", visible: t.visible,
+      x: arr(t.x), y: arr(t.y), z: t.z ? Array.from(t.z, (row) => arr(row)) : null,
+    })),
+  };
+})
+"""
+
+_SLIDER_ID_JS = r"""
+(label) => {
+  const norm = (s) => s.replace(/\s+/g, " ").trim();
+  const labels = Array.from(document.querySelectorAll("label[for]"));
+  const want = norm(label);
+  const hit = labels.find((l) => norm(l.textContent) === want)
+    || labels.find((l) => norm(l.textContent).startsWith(want));
+  if (!hit) return null;
+  const root = document.getElementById(hit.getAttribute("for"));
+  return root && root.querySelector("[role=slider]") ? hit.getAttribute("for") : null;
+}
+"""
+
+
+class ReadyTimeout(TimeoutError):
+    """The page did not become ready in time; the message says what it was waiting for."""
+
+
+def chromium_executable() -> str | None:
+    """Debian's chromium (or $ARMLAB_CHROMIUM), or None when there is none."""
+    for cand in (os.environ.get("ARMLAB_CHROMIUM"), CHROMIUM, shutil.which("chromium")):
+        if cand and os.path.exists(cand):
+            return cand
+    return None
+
+
+def launch(playwright, headless: bool = True):
+    """Launch Debian's chromium through Playwright (its own download does not work here)."""
+    exe = chromium_executable()
+    if exe is None:
+        raise FileNotFoundError(f"no chromium at {CHROMIUM} (install Debian's `chromium` package)")
+    return playwright.chromium.launch(executable_path=exe, args=list(CHROMIUM_ARGS), headless=headless)
+
+
+@dataclass
+class PageErrors:
+    """Uncaught page exceptions and console errors, minus the known-benign ones."""
+    errors: list[str] = field(default_factory=list)
+
+    def watch(self, page) -> "PageErrors":
+        page.on("pageerror", lambda e: self._add(f"pageerror: {e}"))
+        page.on("console", lambda m: m.type == "error" and self._add(f"console.error: {m.text}"))
+        return self
+
+    def _add(self, text: str) -> None:
+        if not any(p.search(text) for p in BENIGN_MESSAGES):
+            self.errors.append(text)
+
+
+def new_page(browser, viewport: dict | None = None):
+    """A page in its own browser context (one context = one student), instrumented for
+    `wait_ready`, with its errors collected in `page.armlab_errors` (a PageErrors)."""
+    ctx = browser.new_context(viewport=viewport or VIEWPORT)
+    ctx.add_init_script(_INSTRUMENT_JS)
+    page = ctx.new_page()
+    page.armlab_errors = PageErrors().watch(page)
+    return page
+
+
+def page_state(page, min_run: int | None = None) -> dict:
+    return page.evaluate(_STATE_JS, min_run)
+
+
+def wait_ready(page, run: int | None = None, timeout: float = READY_TIMEOUT_S,
+               connect_timeout: float = CONNECT_TIMEOUT_S) -> int:
+    """Wait until the session is connected, its status says "up to date" at a run ≥ `run`, every
+    chart is drawn and every scene node is mounted; return the run number shown."""
+    t0 = time.monotonic()
+    try:
+        page.wait_for_function("() => document.body && !document.body.innerText.includes('Connecting...')",
+                               timeout=connect_timeout * 1000)
+    except Exception as e:
+        raise ReadyTimeout(f"not connected after {connect_timeout:g} s: {page_state(page)}") from e
+    left = max(0.1, timeout - (time.monotonic() - t0))
+    try:
+        page.wait_for_function(f"(minRun) => ({_STATE_JS})(minRun).ready", arg=run, timeout=left * 1000,
+                               polling=50)
+    except Exception as e:
+        raise ReadyTimeout(f"not ready (run ≥ {run}) after {timeout:g} s: {page_state(page, run)}") from e
+    # Let the last chart and the 3D view paint before anyone looks at the pixels.
+    page.evaluate("() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)))")
+    return page_state(page, run)["run"]
+
+
+def status_run(page) -> int | None:
+    """The run number of the status line when it says "up to date", else None."""
+    m = STATUS_RE.search(page.inner_text("body"))
+    return int(m.group(1)) if m else None
+
+
+def plots(page) -> list[dict]:
+    """Every chart on the page: {title, renders, traces: [{type, name, visible, x, y, z}]}."""
+    return page.evaluate(_PLOTS_JS)
+
+
+def scene_nodes(page) -> list[str]:
+    """Names of the scene nodes the client holds (viser's scene tree)."""
+    return page.evaluate("() => window.__viserSceneTree ? Object.keys(window.__viserSceneTree.getState()) : []")
+
+
+def slider(page, label: str):
+    """The thumb (role=slider) of the slider whose label text is `label` (or starts with it)."""
+    sid = page.evaluate(_SLIDER_ID_JS, label)
+    if sid is None:
+        raise LookupError(f"no slider labelled {label!r}; labels: {slider_labels(page)}")
+    return page.locator(f"[id='{sid}'] [role=slider]")
+
+
+def slider_labels(page) -> list[str]:
+    return page.evaluate(r"""() => Array.from(document.querySelectorAll("label[for]"))
+        .filter((l) => { const r = document.getElementById(l.getAttribute("for")); return r && r.querySelector("[role=slider]"); })
+        .map((l) => l.textContent.replace(/\s+/g, " ").trim())""")
+
+
+def dismiss_notifications(page) -> None:
+    """Close viser's toasts (e.g. "Software WebGL rendering detected") so they hide nothing."""
+    page.evaluate(r"""() => document.querySelectorAll(".mantine-Notification-closeButton, .mantine-Notifications-root button")
+        .forEach((b) => b.click())""")
+    page.wait_for_function("() => !document.querySelector('.mantine-Notification-root')", timeout=5000)
+
+
+def gui_panel_box(page) -> dict | None:
+    """Bounding box of viser's control panel (the floating or docked GUI)."""
+    return page.evaluate(r"""() => {
+        const p = document.querySelector("[data-testid=floating-panel]") || document.querySelector(".mantine-AppShell-aside");
+        return p ? p.getBoundingClientRect().toJSON() : null; }""")
+
+
+def screenshot_array(page, clip: dict | None = None) -> np.ndarray:
+    """A screenshot as an H×W×3 uint8 array (RGB)."""
+    import imageio.v3 as iio
+
+    png = page.screenshot(clip=clip) if clip else page.screenshot()
+    return np.asarray(iio.imread(png))[..., :3]
+
+
+def drawn_fraction(img: np.ndarray, tol: int = 24) -> float:
+    """Fraction of pixels that differ from the image's dominant (background) colour by more than
+    `tol` in any channel."""
+    flat = img.reshape(-1, img.shape[-1]).astype(np.int16)
+    colours, counts = np.unique(flat, axis=0, return_counts=True)
+    bg = colours[counts.argmax()]
+    return float((np.abs(flat - bg).max(axis=1) > tol).mean())

@@ -1,0 +1,80 @@
+"""`armlab run joint-step`: the JSON a grader reads, its numbers against the course's formulas,
+and the refusals (exit status 2, the allowed range, no traceback)."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+from app.cli import main
+
+
+def run_json(capsys, *args):
+    assert main(["run", "joint-step", *args, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_json_has_every_key_the_issue_names(capsys):
+    out = run_json(capsys, "--robot", "pendulum")
+    for key in ("Kp", "Kd", "Ki", "r", "J_eff", "B_eff", "Km", "Kb", "R", "L", "Jm", "Bm", "step", "d0"):
+        assert isinstance(out["params"][key], float), key
+    for key in ("final_error", "overshoot_pct", "settling_time", "rise_time", "peak_voltage", "saturated", "stable"):
+        assert key in out["metrics"], key
+    for key in ("poles", "zeta", "wn", "eps_pos"):
+        assert key in out["prediction"], key
+    assert "motor side" in out["params"]["convention"]
+
+
+def test_params_follow_the_course_formulas(capsys):
+    p = run_json(capsys, "--robot", "puma560", "--joint", "2")["params"]
+    assert p["B_eff"] == pytest.approx(p["Bm"] + p["Kb"] * p["Km"] / p["R"], rel=1e-12)
+    assert p["r"] == pytest.approx(1 / 107.815, rel=1e-12)               # r = 1/|G|, published G
+    # the default Kd is the ζ = 1 value: (B_eff + Kd Km/R)² = 4 J_eff Kp Km/R
+    a1 = p["B_eff"] + p["Kd"] * p["Km"] / p["R"]
+    assert a1**2 == pytest.approx(4 * p["J_eff"] * p["Kp"] * p["Km"] / p["R"], rel=1e-9)
+
+
+def test_puma_joint2_gravity_error_matches_eps_pos(capsys):
+    """PD with tachometer on PUMA joint 2 under gravity, friction off: the simulated error at rest
+    equals ε_pos = r d_0/(K_p K_m/R) (the other joints move a little, d_0 is taken at the target)."""
+    out = run_json(capsys, "--robot", "puma560", "--joint", "2", "--set", "coulomb=0", "--duration", "1.5")
+    p, m, pr = out["params"], out["metrics"], out["prediction"]
+    eps = p["r"] * p["d0"] / (p["Kp"] * p["Km"] / p["R"])
+    assert pr["eps_pos"] == pytest.approx(eps, rel=1e-9)
+    assert m["stable"] is True
+    assert m["final_error"] == pytest.approx(eps, rel=0.01)
+    assert pr["zeta"] == pytest.approx(1.0, abs=1e-9)
+
+
+def test_pid_removes_the_gravity_error(capsys):
+    out = run_json(capsys, "--robot", "puma560", "--joint", "2", "--controller", "pid", "--set", "coulomb=0", "--duration", "3")
+    assert out["prediction"]["eps_pos"] == 0.0
+    assert abs(out["metrics"]["final_error"]) < 1e-3 * abs(out["params"]["step"])
+
+
+def test_set_overrides_and_unstable_is_reported(capsys):
+    """A PID whose Ki lies beyond the Routh bound (B_eff + Kd Km/R) Kp / J_eff is predicted and
+    simulated unstable, and the JSON carries null rather than NaN."""
+    base = run_json(capsys, "--robot", "pendulum", "--controller", "pid")["params"]
+    ki_max = (base["B_eff"] + base["Kd"] * base["Km"] / base["R"]) * base["Kp"] / base["J_eff"]
+    out = run_json(capsys, "--robot", "pendulum", "--controller", "pid", "--set", f"Ki={3 * ki_max}", "--duration", "3")
+    assert out["params"]["Ki"] == pytest.approx(3 * ki_max)
+    assert out["prediction"]["stable"] is False
+    assert out["metrics"]["stable"] is False and out["metrics"]["t_unstable"] is not None
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["--set", "Kq=1"], "unknown parameter 'Kq'; allowed: Kp, Kd"),
+    (["--set", "Kp=abc"], "Kp must be a number"),
+    (["--set", "Kp=-1"], "allowed 0 … 10000 V/rad"),
+    (["--set", "r=0.001"], "allowed 0.005 … 1"),
+    (["--set", "step=900"], "outside its limits"),
+    (["--joint", "9"], "joint 9 does not exist"),
+    (["--robot", "nosuch"], "unknown robot 'nosuch'; allowed:"),
+])
+def test_refusals_exit_2_with_the_allowed_range(args, needle):
+    proc = subprocess.run([sys.executable, "-m", "app.cli", "run", "joint-step", *args, "--json"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2
+    assert needle in proc.stderr
+    assert "Traceback" not in proc.stderr and proc.stdout == ""
