@@ -8,8 +8,9 @@ disturbance d [N·m] entering the motor as r·d (Θ(s) = P(s) V(s) + P_d(s) d(s)
     "tacho"     V = K_p (Θ* − Θ) − K_d s Θ          (velocity feedback, the notes' law)
     "pid"       V = (K_p + K_i/s)(Θ* − Θ) − K_d s Θ (the course's PID law)
     "pid_error" V = C(s)(Θ* − Θ),                  C = K_p + K_i/s + K_d s
-For "pd"/"pid_error", tau > 0 filters the whole controller, C/(1 + τ s) (the notes' phase lead
-D_PhLead = D_PD/(1 + τ s)). In every case V = C_r(s) Θ* − C_y(s) Θ; the loop is broken at the
+For "pd"/"pid_error", tau > 0 filters the derivative term, K_d s/(1 + τ s), exactly as the
+controllers of app/control do (PD, PID with derivative="error"). The notes' phase lead
+k(1 + T_d s)/(1 + τ s) is the same controller with K_p = k, K_d = k (T_d − τ). In every case V = C_r(s) Θ* − C_y(s) Θ; the loop is broken at the
 plant input, L = C_y P, and 1 + L = 0 is the characteristic equation.
 
 Everything is computed on exact polynomial coefficients (highest power first). The full model
@@ -94,18 +95,26 @@ def _plant_polys(loop: JointLoop) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return P.num[0][0] / scale, P.den[0][0] / scale, Pd.num[0][0] / scale
 
 
-def _controller(loop: JointLoop, integrator: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(c_y, c_r, c_d): C_y = c_y/c_d acts on Θ, C_r = c_r/c_d on Θ*."""
-    Kp, Kd, Ki = loop.Kp, loop.Kd, loop.Ki
-    c_y = np.array([Kd, Kp, Ki]) if integrator else np.array([Kd, Kp])
-    if loop.structure in ("tacho", "pid"):  # derivative on the measurement only
-        c_r = np.array([Kp, Ki]) if integrator else np.array([Kp])
+def _controller_gains(Kp: float, Kd: float, Ki: float, structure: str, tau: float,
+                      integrator: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(c_y, c_r, c_d): C_y = c_y/c_d acts on Θ, C_r = c_r/c_d on Θ*; linear in (Kp, Kd, Ki).
+
+    C_y = K_p + K_i/s + K_d s/(1 + τ s) over the common denominator c_d = s^[integrator] (1 + τ s).
+    """
+    filt = np.array([tau, 1.0])
+    pi = np.array([Kp, Ki]) if integrator else np.array([Kp])
+    d = np.array([Kd, 0.0, 0.0]) if integrator else np.array([Kd, 0.0])
+    c_y = np.polyadd(np.polymul(pi, filt), d)
+    c_d = np.polymul(np.array([1.0, 0.0]) if integrator else np.array([1.0]), filt)
+    if structure in ("tacho", "pid"):  # derivative on the measurement only (tau is 0 there)
+        c_r = np.polymul(pi, filt)
     else:
         c_r = c_y
-    c_d = np.array([1.0, 0.0]) if integrator else np.array([1.0])
-    if loop.tau > 0:
-        c_d = np.polymul(c_d, [loop.tau, 1.0])
     return c_y, c_r, c_d
+
+
+def _controller(loop: JointLoop, integrator: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    return _controller_gains(loop.Kp, loop.Kd, loop.Ki, loop.structure, loop.tau, integrator)
 
 
 def characteristic_affine(loop: JointLoop, gain: str) -> tuple[np.ndarray, np.ndarray]:
@@ -119,11 +128,11 @@ def characteristic_affine(loop: JointLoop, gain: str) -> tuple[np.ndarray, np.nd
         raise ValueError("Ki varies only in a 'pid' or 'pid_error' loop")
     integrator = loop.integrating or gain == "Ki"
     n, dn, _ = _plant_polys(loop)
-    c_y, _, c_d = _controller(loop, integrator)
-    index = {"Kd": 0, "Kp": 1, "Ki": 2}[gain]
-    unit = np.zeros(c_y.size)
-    unit[index] = 1.0
-    rest = np.where(unit == 1.0, 0.0, c_y)
+    gains = {"Kp": loop.Kp, "Kd": loop.Kd, "Ki": loop.Ki}
+    rest_gains = {**gains, gain: 0.0}
+    unit_gains = {k: (1.0 if k == gain else 0.0) for k in gains}
+    rest, _, c_d = _controller_gains(**rest_gains, structure=loop.structure, tau=loop.tau, integrator=integrator)
+    unit, _, _ = _controller_gains(**unit_gains, structure=loop.structure, tau=loop.tau, integrator=integrator)
     return _add(np.polymul(c_d, dn), np.polymul(rest, n)), _mul(unit, n)
 
 

@@ -15,6 +15,10 @@ from __future__ import annotations
 import os
 import re
 import shutil
+import socket
+import subprocess
+import sys
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -130,6 +134,60 @@ _SLIDER_ID_JS = r"""
   return root && root.querySelector("[role=slider]") ? hit.getAttribute("for") : null;
 }
 """
+
+
+URL_RE = re.compile(r"http://(?:127\.0\.0\.1|localhost|0\.0\.0\.0):(\d+)")
+
+
+def free_port() -> int:
+    """A TCP port free right now on 127.0.0.1 (viser would silently move past a busy one)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class ServeProcess:
+    """A server command (by default `python -m app.cli serve` on a free port) in a subprocess.
+    Blocks until it prints its URL; keeps its output for failure messages."""
+
+    def __init__(self, argv: list[str] | None = None, timeout: float = 60.0, cwd: str | None = None):
+        self.argv = argv or [sys.executable, "-m", "app.cli", "serve", "--host", "127.0.0.1", "--port", str(free_port())]
+        self.proc = subprocess.Popen(self.argv, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                     text=True, bufsize=1, env={**os.environ, "PYTHONUNBUFFERED": "1"})
+        self.lines: list[str] = []
+        self.url: str | None = None
+        self._seen = threading.Event()
+        threading.Thread(target=self._read, daemon=True).start()
+        if not self._seen.wait(timeout) or self.url is None:
+            self.stop()
+            raise RuntimeError(f"{' '.join(self.argv)!r} printed no URL within {timeout:g} s:\n{self.log()}")
+
+    def _read(self) -> None:
+        for line in self.proc.stdout:
+            self.lines.append(line.rstrip("\n"))
+            m = URL_RE.search(line)
+            if m and self.url is None:
+                self.url = f"http://127.0.0.1:{m.group(1)}"
+                self._seen.set()
+        self._seen.set()  # the process ended
+
+    def log(self, last: int = 60) -> str:
+        return "\n".join(self.lines[-last:])
+
+    def stop(self) -> None:
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(10)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait(5)
+
+    def __enter__(self) -> "ServeProcess":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
 
 
 class ReadyTimeout(TimeoutError):

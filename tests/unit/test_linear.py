@@ -67,9 +67,9 @@ def block_loops(lp: JointLoop) -> tuple[ct.TransferFunction, ct.TransferFunction
     P = actuator_tf(lp, "v", full)
     Pd = actuator_tf(lp, "load", full)
     integ = integral_term(lp)
-    filt = 1 / (lp.tau * S + 1) if lp.tau > 0 else ct.tf(1, 1)
+    deriv = lp.Kd * S / (lp.tau * S + 1) if lp.tau > 0 else lp.Kd * S   # filtered derivative only
     if lp.structure in ("pd", "pid_error"):
-        Cy = Cr = (lp.Kp + lp.Kd * S + integ) * filt
+        Cy = Cr = lp.Kp + deriv + integ
     else:
         Cy, Cr = lp.Kp + lp.Kd * S + integ, lp.Kp + integ
     sens = ct.feedback(ct.tf(1, 1), Cy * P)
