@@ -1,0 +1,15 @@
+# armlab in a container: the README's install, served on every interface of the container.
+#   docker build -t armlab . && docker run --rm -p 8080:8080 armlab
+FROM python:3.11-slim
+
+ENV PYTHONDONTWRITEBYTECODE=1 PYTHONUNBUFFERED=1 PIP_NO_CACHE_DIR=1
+WORKDIR /app
+
+COPY pyproject.toml README.md ./
+COPY app ./app
+COPY robots ./robots
+COPY lessons ./lessons
+RUN python3 -m pip install -e .
+
+EXPOSE 8080
+CMD ["armlab", "serve", "--host", "0.0.0.0", "--port", "8080"]
