@@ -14,14 +14,17 @@ import control as ct
 import numpy as np
 
 from app.analysis import linear
-from app.control import make_controller
+from app.control import GravityFeedforward, make_controller
 from app.params import ParamError, ParamSpec
 from app.physics.robot import Robot, load_robot
 from app.physics.simulator import SimResult, Simulator
-from app.references import Step
+from app.references import Quintic, Ramp, Step
 
-CONTROLLERS = {"pd": "pd", "tacho": "tacho", "pid": "pid"}
-STRUCTURE = {"pd": "pd", "tacho": "tacho", "pid": "pid"}
+# experiment controller name → (app.control kind, linear.JointLoop structure)
+CONTROLLERS = {"p": ("pd", "pd"), "pd": ("pd", "pd"), "tacho": ("tacho", "tacho"),
+               "pid": ("pid", "pid"), "pid_error": ("pid", "pid_error")}
+REFERENCES = ("step", "ramp", "quintic")
+ANTIWINDUP = ("none", "clamp", "backcalc")
 
 JOINT_STEP_PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("Kp", 0.0, 1e4, "V/rad", "proportional gain (motor side)"),
@@ -33,6 +36,13 @@ JOINT_STEP_PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("period", 1e-4, 0.05, "s", "controller sampling period"),
     ParamSpec("dt", 1e-5, 0.01, "s", "simulation time step"),
     ParamSpec("coulomb", 0.0, 1.0, "", "scale of the Coulomb friction (0 = off, 1 = the robot file's)"),
+    ParamSpec("rate", -1e4, 1e4, "rad/s", "ramp slope θ̇* (motor side), reference=ramp"),
+    ParamSpec("T_move", 0.01, 20.0, "s", "duration of the quintic move, reference=quintic"),
+    ParamSpec("tau", 0.0, 1.0, "s", "time constant of the derivative filter (pd, pid_error)"),
+    ParamSpec("noise", 0.0, 10.0, "rad", "standard deviation of the position measurement noise (motor side)"),
+    ParamSpec("d_ext", -1e4, 1e4, "N·m", "constant load torque added on the stepped joint (link side)"),
+    ParamSpec("v_max", 0.1, 1000.0, "V", "voltage limit of the stepped joint's drive"),
+    ParamSpec("gravity_ff", 0.0, 1.0, "", "gravity compensation g(q) fed forward (0 = off, 1 = on)"),
 )}
 
 
@@ -50,6 +60,15 @@ class JointStep:
     period: float = 1e-3
     dt: float = 1e-3
     coulomb: float = 1.0
+    reference: str = "step"    # step | ramp | quintic (a quintic move of size `step` in T_move)
+    rate: float = 1.0          # motor rad/s, ramp only
+    T_move: float = 0.5
+    tau: float = 0.0
+    antiwindup: str = "none"
+    noise: float = 0.0
+    d_ext: float = 0.0
+    v_max: float | None = None
+    gravity_ff: float = 0.0
 
 
 def default_gains(actuator, J_eff: float, controller: str) -> tuple[float, float, float]:
@@ -58,7 +77,7 @@ def default_gains(actuator, J_eff: float, controller: str) -> tuple[float, float
     wn = max(30.0, actuator.B_eff / J_eff)
     Kp = wn**2 * J_eff * actuator.R / actuator.Km
     Kd = critical_kd(actuator, J_eff, Kp)
-    Ki = Kp * wn / 5 if controller == "pid" else 0.0
+    Ki = Kp * wn / 5 if controller.startswith("pid") else 0.0
     return Kp, Kd, Ki
 
 
@@ -67,10 +86,15 @@ def critical_kd(actuator, J_eff: float, Kp: float) -> float:
     return linear.kd_for_critical_damping(actuator, J_eff, Kp).value if Kp > 0 else 0.0
 
 
-def with_gear(robot: Robot, joint: int, r: float) -> Robot:
+def with_actuator(robot: Robot, joint: int, **fields) -> Robot:
+    """The robot with some actuator fields of one joint changed (e.g. r, v_max)."""
     acts = list(robot.actuators)
-    acts[joint] = replace(acts[joint], r=r)
+    acts[joint] = replace(acts[joint], **fields)
     return robot.with_actuators(tuple(acts))
+
+
+def with_gear(robot: Robot, joint: int, r: float) -> Robot:
+    return with_actuator(robot, joint, r=r)
 
 
 def _design_inertia(robot: Robot, k: int) -> float:
@@ -85,6 +109,15 @@ def resolve(exp: JointStep) -> tuple[JointStep, list[linear.JointLoop]]:
         raise ParamError(f"joint {exp.joint + 1} does not exist: {robot.name} has joints 1 … {robot.nq}")
     if exp.controller not in CONTROLLERS:
         raise ParamError(f"unknown controller {exp.controller!r}; allowed: {', '.join(CONTROLLERS)}")
+    if exp.reference not in REFERENCES:
+        raise ParamError(f"unknown reference {exp.reference!r}; allowed: {', '.join(REFERENCES)}")
+    if exp.antiwindup not in ANTIWINDUP:
+        raise ParamError(f"unknown antiwindup {exp.antiwindup!r}; allowed: {', '.join(ANTIWINDUP)}")
+    if exp.v_max is not None:
+        robot = with_actuator(robot, exp.joint, v_max=exp.v_max)
+        exp = replace(exp, robot=robot)
+    pid = exp.controller.startswith("pid")
+    structure = CONTROLLERS[exp.controller][1]
     loops = []
     for k, act in enumerate(robot.actuators):
         J = exp.J_eff if (k == exp.joint and exp.J_eff is not None) else _design_inertia(robot, k)
@@ -92,12 +125,15 @@ def resolve(exp: JointStep) -> tuple[JointStep, list[linear.JointLoop]]:
         if k == exp.joint:
             Kp = Kp if exp.Kp is None else exp.Kp
             Kd = critical_kd(act, J, Kp) if exp.Kd is None else exp.Kd
-            if exp.controller == "pid":
+            if exp.controller == "p":
+                Kd = 0.0
+            if pid:
                 wn = math.sqrt(Kp * act.Km / (act.R * J)) if Kp > 0 else 0.0
                 Ki = Kp * wn / 5 if exp.Ki is None else exp.Ki
             else:
                 Ki = 0.0
-        loops.append(linear.JointLoop(actuator=act, J_eff=J, Kp=Kp, Kd=Kd, Ki=Ki, structure=STRUCTURE[exp.controller]))
+        tau = exp.tau if (k == exp.joint and structure in ("pd", "pid_error")) else 0.0
+        loops.append(linear.JointLoop(actuator=act, J_eff=J, Kp=Kp, Kd=Kd, Ki=Ki, structure=structure, tau=tau))
     k = exp.joint
     act = robot.actuators[k]
     step = exp.step
@@ -120,20 +156,48 @@ def settle_time(loops: list[linear.JointLoop]) -> float:
     return float(np.clip(5.0 / max(slow, 1e-9), 0.5, 5.0))
 
 
+def make_joint_controller(exp: JointStep, loops: list[linear.JointLoop]):
+    kind = CONTROLLERS[exp.controller][0]
+    gains = {"Kp": np.array([lp.Kp for lp in loops]), "Kd": np.array([lp.Kd for lp in loops])}
+    if kind == "pid":
+        gains["Ki"] = np.array([lp.Ki for lp in loops])
+        gains["antiwindup"] = exp.antiwindup
+        if exp.controller == "pid_error":
+            gains.update(derivative="error", tau=np.array([lp.tau for lp in loops]))
+    elif kind == "pd":
+        gains["tau"] = np.array([lp.tau for lp in loops])
+    return make_controller(kind, exp.period, **gains)
+
+
+def reference_for(exp: JointStep, q0: np.ndarray, t0: float):
+    """The motion of the experiment's joint (the others hold q0), starting at t0."""
+    k, r = exp.joint, exp.robot.actuators[exp.joint].r
+    q1 = q0.copy()
+    q1[k] += r * exp.step
+    if exp.reference == "ramp":
+        rate = np.zeros_like(q0)
+        rate[k] = r * exp.rate
+        return Ramp(q0, rate, t0=t0)
+    if exp.reference == "quintic":
+        return Quintic(q0, q1, T=exp.T_move, t0=t0)
+    return Step(q0, q1, t0=t0)
+
+
 def simulate(exp: JointStep, loops: list[linear.JointLoop]) -> tuple[SimResult, float]:
-    """Run the full nonlinear robot with motors. Returns the result with t = 0 at the step, and
-    the link position just before the step."""
+    """Run the full nonlinear robot with motors. Returns the result with t = 0 at the start of
+    the motion, and the link position just before it."""
     robot = exp.robot
     sim = Simulator(robot, mode="voltage", dt=exp.dt, coulomb=exp.coulomb)
-    ctrl = make_controller(exp.controller, exp.period,
-                           Kp=np.array([lp.Kp for lp in loops]), Kd=np.array([lp.Kd for lp in loops]),
-                           **({"Ki": np.array([lp.Ki for lp in loops])} if exp.controller == "pid" else {}))
+    ctrl = make_joint_controller(exp, loops)
     q0 = robot.q_home()
-    q1 = q0.copy()
-    q1[exp.joint] += robot.actuators[exp.joint].r * exp.step
     t_pre = settle_time(loops)
     t_pre = round(t_pre / exp.period) * exp.period
-    res = sim.run(ctrl, Step(q0, q1, t0=t_pre), t_pre + exp.duration, q0=q0)
+    d_vec = np.zeros(robot.nq)
+    d_vec[exp.joint] = exp.d_ext
+    disturbance = (lambda t, q, qd, qr: d_vec) if exp.d_ext else None
+    feedforward = GravityFeedforward(robot.gravity) if exp.gravity_ff else None
+    res = sim.run(ctrl, reference_for(exp, q0, t_pre), t_pre + exp.duration, q0=q0,
+                  disturbance=disturbance, feedforward=feedforward, noise_std=exp.noise)
     k0 = int(round(t_pre / exp.dt))
     q_before = res.q[min(k0, len(res.q) - 1), exp.joint]
     res = res.since(k0, t_pre)
@@ -153,6 +217,9 @@ def metrics(exp: JointStep, res: SimResult, q_before: float) -> dict:
     out["saturated_time"] = float(sat.sum() * exp.dt)
     if not res.stable or th.size < 3:
         out.update(final_error=None, overshoot_pct=None, settling_time=None, rise_time=None)
+        return out
+    if exp.reference == "ramp":  # a ramp has an error, not an overshoot or a settling time
+        out.update(final_error=float(res.motor_error[-1, k]), overshoot_pct=None, settling_time=None, rise_time=None)
         return out
     y = th - q_before / r
     info = ct.step_info(y, T=res.t[after], yfinal=y[-1])
@@ -187,8 +254,8 @@ def run_joint_step(exp: JointStep) -> JointStepResult:
     k = exp.joint
     act = exp.robot.actuators[k]
     q1 = exp.robot.q_home().copy()
-    q1[k] += act.r * exp.step
-    d0 = float(exp.robot.gravity(q1)[k])
+    q1[k] += act.r * (exp.rate * exp.duration if exp.reference == "ramp" else exp.step)
+    d0 = float(exp.robot.gravity(q1)[k]) + exp.d_ext   # the load on the joint where the motion ends
     res, q_before = simulate(exp, loops)
     loop = loops[k]
     params = {
@@ -198,9 +265,14 @@ def run_joint_step(exp: JointStep) -> JointStepResult:
         "Km": act.Km, "Kb": act.Kb, "R": act.R, "L": act.L, "Jm": act.Jm, "Bm": act.Bm,
         "step": exp.step, "step_link_rad": act.r * exp.step, "d0": d0, "v_max": act.v_max,
         "duration": exp.duration, "period": exp.period, "dt": exp.dt, "coulomb": exp.coulomb,
+        "reference": exp.reference,
     }
-    return JointStepResult(exp, loop, res, q_before, d0, params, metrics(exp, res, q_before),
-                           linear.prediction(loop, d0=d0, step=exp.step))
+    for name in ("rate", "T_move", "tau", "antiwindup", "noise", "d_ext", "gravity_ff"):
+        params[name] = getattr(exp, name)
+    prediction = linear.prediction(loop, d0=0.0 if exp.gravity_ff else d0, step=exp.step)
+    if exp.reference == "ramp":
+        prediction["eps_vel"] = linear.eps_vel(loop, 0.0 if exp.gravity_ff else d0, exp.rate)
+    return JointStepResult(exp, loop, res, q_before, d0, params, metrics(exp, res, q_before), prediction)
 
 
 def load(robot: str, **kw) -> JointStep:

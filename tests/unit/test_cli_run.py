@@ -78,3 +78,30 @@ def test_refusals_exit_2_with_the_allowed_range(args, needle):
     assert proc.returncode == 2
     assert needle in proc.stderr
     assert "Traceback" not in proc.stderr and proc.stdout == ""
+
+
+def test_ramp_error_matches_eps_vel(capsys):
+    """θ* = θ̇_1 t on the pendulum under gravity: ε_vel = ((K_d K_m/R + B_eff) θ̇_1 + r d_0)/(K_p K_m/R),
+    d_0 taken where the ramp ends."""
+    out = run_json(capsys, "--robot", "pendulum", "--reference", "ramp", "--set", "rate=3", "--set", "coulomb=0")
+    p = out["params"]
+    kmr = p["Km"] / p["R"]
+    eps = ((p["Kd"] * kmr + p["B_eff"]) * 3.0 + p["r"] * p["d0"]) / (p["Kp"] * kmr)
+    assert out["prediction"]["eps_vel"] == pytest.approx(eps, rel=1e-9)
+    assert out["metrics"]["final_error"] == pytest.approx(eps, rel=2e-3)
+    assert out["metrics"]["overshoot_pct"] is None
+
+
+def test_gravity_feedforward_cancels_the_gravity_error(capsys):
+    plain = run_json(capsys, "--robot", "puma560", "--joint", "2", "--set", "coulomb=0")["metrics"]["final_error"]
+    comp = run_json(capsys, "--robot", "puma560", "--joint", "2", "--set", "coulomb=0", "--set", "gravity_ff=1")
+    assert abs(comp["metrics"]["final_error"]) < 1e-6 * abs(plain)
+    assert comp["prediction"]["eps_pos"] == 0.0
+
+
+def test_antiwindup_from_the_command_line(capsys):
+    args = ("--robot", "pendulum", "--controller", "pid", "--set", "step=50")
+    none = run_json(capsys, *args)["metrics"]
+    back = run_json(capsys, *args, "--antiwindup", "backcalc")["metrics"]
+    assert none["saturated"] and back["saturated"]
+    assert back["overshoot_pct"] < none["overshoot_pct"] - 20
