@@ -14,7 +14,8 @@ import control as ct
 import numpy as np
 
 from app.analysis import linear
-from app.control import GravityFeedforward, make_controller
+from app.control import GravityFeedforward, ObserverBasedFeedback, StateFeedback, make_controller
+from app.control.state_space import design_observer, joint_state_space, lqr_gains, place_gains
 from app.params import ParamError, ParamSpec
 from app.physics.robot import Robot, load_robot
 from app.physics.simulator import SimResult, Simulator
@@ -22,7 +23,11 @@ from app.references import Quintic, Ramp, Step
 
 # experiment controller name → (app.control kind, linear.JointLoop structure)
 CONTROLLERS = {"p": ("pd", "pd"), "pd": ("pd", "pd"), "tacho": ("tacho", "tacho"),
-               "pid": ("pid", "pid"), "pid_error": ("pid", "pid_error")}
+               "pid": ("pid", "pid"), "pid_error": ("pid", "pid_error"),
+               # state feedback u = N θ* − K₁ θ − K₂ θ̇ is a tachometer law with K_p = K₁, K_d = K₂
+               "state_feedback": ("state_feedback", "tacho"), "observer": ("observer", "tacho"),
+               "lqr": ("lqr", "tacho")}
+STATE_SPACE = ("state_feedback", "observer", "lqr")
 REFERENCES = ("step", "ramp", "quintic")
 ANTIWINDUP = ("none", "clamp", "backcalc")
 
@@ -43,6 +48,12 @@ JOINT_STEP_PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("d_ext", -1e4, 1e4, "N·m", "constant load torque added on the stepped joint (link side)"),
     ParamSpec("v_max", 0.1, 1000.0, "V", "voltage limit of the stepped joint's drive"),
     ParamSpec("gravity_ff", 0.0, 1.0, "", "gravity compensation g(q) fed forward (0 = off, 1 = on)"),
+    ParamSpec("wn_des", 1.0, 2000.0, "rad/s", "desired closed-loop ω_n (state_feedback, observer)"),
+    ParamSpec("zeta_des", 0.05, 5.0, "", "desired closed-loop ζ (state_feedback, observer)"),
+    ParamSpec("obs_factor", 1.0, 50.0, "", "observer poles = this × the controller poles (observer)"),
+    ParamSpec("Q_theta", 0.0, 1e8, "1/rad²", "LQR weight on θ (lqr)"),
+    ParamSpec("Q_omega", 0.0, 1e8, "s²/rad²", "LQR weight on θ̇ (lqr)"),
+    ParamSpec("R_u", 1e-8, 1e4, "1/V²", "LQR weight on v (lqr)"),
 )}
 
 
@@ -69,6 +80,12 @@ class JointStep:
     d_ext: float = 0.0
     v_max: float | None = None
     gravity_ff: float = 0.0
+    wn_des: float | None = None   # None: the default rule's ω_n
+    zeta_des: float = 1.0
+    obs_factor: float = 5.0
+    Q_theta: float = 1e4
+    Q_omega: float = 0.0
+    R_u: float = 1.0
 
 
 def default_gains(actuator, J_eff: float, controller: str) -> tuple[float, float, float]:
@@ -84,6 +101,33 @@ def default_gains(actuator, J_eff: float, controller: str) -> tuple[float, float
 def critical_kd(actuator, J_eff: float, Kp: float) -> float:
     """K_d for ζ = 1 (0 when K_p = 0 or when B_eff alone overdamps)."""
     return linear.kd_for_critical_damping(actuator, J_eff, Kp).value if Kp > 0 else 0.0
+
+
+def desired_poles(wn: float, zeta: float) -> np.ndarray:
+    """The pair s² + 2ζω_n s + ω_n² = 0 (a double pole at ζ = 1)."""
+    if zeta >= 1:
+        root = wn * math.sqrt(zeta**2 - 1)
+        return np.array([-zeta * wn + root, -zeta * wn - root])
+    w = wn * math.sqrt(1 - zeta**2)
+    return np.array([complex(-zeta * wn, w), complex(-zeta * wn, -w)])
+
+
+def joint_model(act, J_eff: float):
+    return joint_state_space(J_eff, act.B_eff, act.Km / act.R)
+
+
+def state_gains(exp: "JointStep", act, J_eff: float, stepped: bool) -> tuple[float, float]:
+    """K = [K₁, K₂] of the state feedback on the reduced joint model x = [θ, θ̇]: by pole placement
+    at (ω_n, ζ) (the default rule's ω_n for the holding joints), or by LQR on the stepped joint."""
+    sys = joint_model(act, J_eff)
+    if stepped and exp.controller == "lqr":
+        K = lqr_gains(sys, np.diag([exp.Q_theta, exp.Q_omega]), np.array([[exp.R_u]]))
+    else:
+        wn = max(30.0, act.B_eff / J_eff)
+        if stepped and exp.wn_des is not None:
+            wn = exp.wn_des
+        K = place_gains(sys, desired_poles(wn, exp.zeta_des if stepped else 1.0))
+    return float(K[0]), float(K[1])
 
 
 def with_actuator(robot: Robot, joint: int, **fields) -> Robot:
@@ -132,6 +176,8 @@ def resolve(exp: JointStep) -> tuple[JointStep, list[linear.JointLoop]]:
                 Ki = Kp * wn / 5 if exp.Ki is None else exp.Ki
             else:
                 Ki = 0.0
+        if exp.controller in STATE_SPACE:
+            Kp, Kd = state_gains(exp, act, J, stepped=(k == exp.joint))
         tau = exp.tau if (k == exp.joint and structure in ("pd", "pid_error")) else 0.0
         loops.append(linear.JointLoop(actuator=act, J_eff=J, Kp=Kp, Kd=Kd, Ki=Ki, structure=structure, tau=tau))
     k = exp.joint
@@ -166,6 +212,19 @@ def make_joint_controller(exp: JointStep, loops: list[linear.JointLoop]):
             gains.update(derivative="error", tau=np.array([lp.tau for lp in loops]))
     elif kind == "pd":
         gains["tau"] = np.array([lp.tau for lp in loops])
+    elif kind in STATE_SPACE:
+        K = np.array([[lp.Kp, lp.Kd] for lp in loops])
+        N = K[:, 0]  # the joint is type 1: N = K₁ gives no step error
+        if kind != "observer":
+            return StateFeedback(exp.period, K, N)
+        observers = []
+        for lp in loops:
+            sys = joint_model(lp.actuator, lp.J_eff)
+            poles = exp.obs_factor * linear.closed_loop_poles(lp)
+            if len(set(np.round(poles, 9))) < len(poles):  # a double pole: split it slightly
+                poles = poles * np.array([1.0, 1.05])
+            observers.append(design_observer(sys, exp.period, poles))
+        return ObserverBasedFeedback(exp.period, K, N, observers)
     return make_controller(kind, exp.period, **gains)
 
 
@@ -267,7 +326,8 @@ def run_joint_step(exp: JointStep) -> JointStepResult:
         "duration": exp.duration, "period": exp.period, "dt": exp.dt, "coulomb": exp.coulomb,
         "reference": exp.reference,
     }
-    for name in ("rate", "T_move", "tau", "antiwindup", "noise", "d_ext", "gravity_ff"):
+    for name in ("rate", "T_move", "tau", "antiwindup", "noise", "d_ext", "gravity_ff") + \
+            (("wn_des", "zeta_des", "obs_factor", "Q_theta", "Q_omega", "R_u") if exp.controller in STATE_SPACE else ()):
         params[name] = getattr(exp, name)
     prediction = linear.prediction(loop, d0=0.0 if exp.gravity_ff else d0, step=exp.step)
     if exp.reference == "ramp":

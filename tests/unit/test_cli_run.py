@@ -105,3 +105,30 @@ def test_antiwindup_from_the_command_line(capsys):
     back = run_json(capsys, *args, "--antiwindup", "backcalc")["metrics"]
     assert none["saturated"] and back["saturated"]
     assert back["overshoot_pct"] < none["overshoot_pct"] - 20
+
+
+def test_state_feedback_places_the_poles_asked_for(capsys):
+    out = run_json(capsys, "--robot", "puma560", "--joint", "2", "--controller", "state_feedback",
+                   "--set", "wn_des=60", "--set", "zeta_des=0.7", "--set", "coulomb=0")
+    assert out["prediction"]["zeta"] == pytest.approx(0.7, rel=1e-9)
+    assert out["prediction"]["wn"] == pytest.approx(60.0, rel=1e-9)
+    # K₁ = ω_n² J_eff R/K_m, K₂ = (2ζω_n J_eff − B_eff) R/K_m on the reduced model
+    p = out["params"]
+    assert p["Kp"] == pytest.approx(60.0**2 * p["J_eff"] * p["R"] / p["Km"], rel=1e-9)
+    assert p["Kd"] == pytest.approx((2 * 0.7 * 60.0 * p["J_eff"] - p["B_eff"]) * p["R"] / p["Km"], rel=1e-9)
+    assert out["metrics"]["final_error"] == pytest.approx(out["prediction"]["eps_pos"], rel=0.01)
+
+
+def test_lqr_gain_has_its_closed_form(capsys):
+    """For x = [θ, θ̇], Q = diag(q, 0), R = ρ on the type-1 joint: K₁ = √(q/ρ)."""
+    out = run_json(capsys, "--robot", "pendulum", "--controller", "lqr", "--set", "Q_theta=400", "--set", "R_u=0.25")
+    assert out["params"]["Kp"] == pytest.approx((400 / 0.25) ** 0.5, rel=1e-9)
+    assert out["metrics"]["stable"] is True
+
+
+def test_observer_based_loop_reaches_the_target(capsys):
+    out = run_json(capsys, "--robot", "pendulum", "--controller", "observer", "--set", "wn_des=80", "--set", "coulomb=0")
+    m, p = out["metrics"], out["params"]
+    assert m["stable"] is True
+    # gravity is not in the observer's model: the error stays within a few ε_pos of the target
+    assert abs(m["final_error"]) < 0.05 * abs(p["step"])

@@ -1,0 +1,533 @@
+"""Lesson files: lessons/*.md, YAML front matter (the experiment) + Markdown body (the text).
+
+    ---
+    id: geared-joint
+    chapter: "I.2"
+    title: Independent joint control of a geared joint
+    robot: puma560
+    scenario: {experiment: joint-step, joint: 2, controller: pid, duration: 1.0, fixed: {coulomb: 0}}
+    sliders:
+      - {name: Kp, symbol: K_p, unit: V/rad, min: 1, max: 60, step: 0.5, initial: 20, group: Controller}
+    views: [arm, step_response, root_locus_kp, bode, readout, exercise]
+    exercises:
+      - question: Keep $K_p = 20$ V/rad and set $K_d$ for $\\zeta = 1$.
+        given: {Kp: 20}
+        check: {quantity: zeta, target: 1.0, tol: 0.02}
+    ---
+    Lesson text, with $inline$ and $$display$$ LaTeX math.
+
+Everything is checked when the lessons are loaded (at server start): a refusal is a LessonError
+"lessons/x.md:LINE: field 'sliders[2].max': …" pointing at the offending YAML node. Nothing in a
+lesson file is ever executed: checks are declarative (a quantity from QUANTITIES compared with a
+number), views are names looked up in VIEW_NAMES, slider names are JOINT_STEP_PARAMS names.
+Math is converted to MathML here, on the server, once (latex2mathml).
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+from latex2mathml.converter import convert as _latex_to_mathml
+
+from app import LESSONS_DIR, ROOT
+from app.experiments import CONTROLLERS, JOINT_STEP_PARAMS
+
+# The views a lesson may ask for; app/ui/views.py implements exactly these (a unit test checks).
+VIEW_NAMES = ("arm", "step_response", "root_locus_kp", "root_locus_kd", "bode", "readout", "exercise")
+
+# Quantities an exercise may check; app/ui/model.py evaluates exactly these (a unit test checks).
+# "linear": from the linear model (known at once); "sim": from the simulated nonlinear robot.
+QUANTITIES: dict[str, tuple[str, str, str]] = {
+    "zeta": ("ζ of the closed loop (linear model)", "", "linear"),
+    "wn": ("ω_n of the closed loop (linear model)", "rad/s", "linear"),
+    "eps_pos": ("ε_pos predicted by the linear model", "rad", "linear"),
+    "overshoot_pct_pred": ("overshoot of the linear model", "%", "linear"),
+    "settling_time_pred": ("2 % settling time of the linear model", "s", "linear"),
+    "phase_margin": ("phase margin of the open loop", "deg", "linear"),
+    "overshoot_pct": ("overshoot of the simulated robot", "%", "sim"),
+    "settling_time": ("2 % settling time of the simulated robot", "s", "sim"),
+    "final_error": ("final error θ* − θ of the simulated robot", "rad", "sim"),
+    "abs_final_error": ("|θ* − θ| at the end of the simulation", "rad", "sim"),
+    "peak_voltage": ("largest armature voltage |v| of the simulation", "V", "sim"),
+}
+
+EXPERIMENTS = ("joint-step",)
+_LESSON_KEYS = {"id": True, "chapter": True, "title": True, "robot": True, "scenario": True,
+                "sliders": True, "views": True, "exercises": False}
+_SCENARIO_KEYS = {"experiment": True, "joint": True, "controller": True, "duration": False, "fixed": False}
+_SLIDER_KEYS = {"name": True, "symbol": True, "unit": True, "min": True, "max": True, "step": True,
+                "initial": True, "group": False, "scale": False}
+_EXERCISE_KEYS = {"question": True, "check": True, "given": False}
+_CHECK_KEYS = {"quantity": True, "target": False, "tol": False, "min": False, "max": False}
+_ID_RE = re.compile(r"^[a-z0-9][a-z0-9-]{0,63}$")
+_CHAPTER_RE = re.compile(r"^(I|II|III)(\.\d+){0,3}$")
+
+
+class LessonError(ValueError):
+    """A lesson file is refused; the message starts with "file:line: field '…':"."""
+
+
+# --- the lesson, as the rest of the program sees it ----------------------------------------
+@dataclass(frozen=True)
+class Slider:
+    """One slider. Values are SI (the JOINT_STEP_PARAMS unit); the slider shows value/scale, so
+    that e.g. J_eff reads 4.48 with unit "10⁻⁴ kg·m²" and scale 1e-4."""
+
+    name: str
+    symbol: str
+    unit: str
+    min: float
+    max: float
+    step: float
+    initial: float
+    group: str = "Parameters"
+    scale: float = 1.0
+
+    @property
+    def label(self) -> str:
+        """What the page shows, e.g. "K_p [V/rad]" (the symbol as the lesson writes it)."""
+        return f"{self.symbol} [{self.unit}]" if self.unit else self.symbol
+
+    def clamp(self, value: float) -> float:
+        """The SI value nearest to `value` inside [min, max]."""
+        return min(max(float(value), self.min), self.max)
+
+
+@dataclass(frozen=True)
+class Check:
+    """Passes when |quantity − target| ≤ tol, or min ≤ quantity ≤ max (either bound optional)."""
+
+    quantity: str
+    target: float | None = None
+    tol: float | None = None
+    min: float | None = None
+    max: float | None = None
+
+    def passes(self, value: float | None) -> bool:
+        if value is None or not math.isfinite(value):
+            return False
+        if self.target is not None:
+            return abs(value - self.target) <= self.tol
+        return (self.min is None or value >= self.min) and (self.max is None or value <= self.max)
+
+    def describe(self) -> str:
+        if self.target is not None:
+            return f"{self.target:g} ± {self.tol:g}"
+        if self.min is not None and self.max is not None:
+            return f"between {self.min:g} and {self.max:g}"
+        return f"≥ {self.min:g}" if self.min is not None else f"≤ {self.max:g}"
+
+
+@dataclass(frozen=True)
+class Exercise:
+    """question: Markdown with the math already converted to MathML. given: slider values the
+    exercise holds fixed (name → SI value; met within half a slider step)."""
+
+    question: str
+    check: Check
+    given: tuple[tuple[str, float], ...] = ()
+
+
+@dataclass(frozen=True)
+class Scenario:
+    experiment: str
+    joint: int                  # 1-based, as the course numbers joints
+    controller: str
+    duration: float = 1.0
+    fixed: tuple[tuple[str, float], ...] = ()
+
+
+@dataclass(frozen=True)
+class Lesson:
+    id: str
+    chapter: str
+    title: str
+    robot: str
+    scenario: Scenario
+    sliders: tuple[Slider, ...]
+    views: tuple[str, ...]
+    exercises: tuple[Exercise, ...]
+    body: str                   # Markdown with MathML
+    source: Path = field(compare=False)
+
+    @property
+    def label(self) -> str:
+        """The entry in the lesson picker."""
+        return f"{self.chapter} · {self.title}"
+
+    def slider(self, name: str) -> Slider:
+        return next(s for s in self.sliders if s.name == name)
+
+    def initial_values(self) -> dict[str, float]:
+        return {s.name: s.initial for s in self.sliders}
+
+
+def chapter_key(chapter: str) -> tuple:
+    """"I.2.3" → (1, 2, 3): the course's order."""
+    head, *rest = chapter.split(".")
+    return ({"I": 1, "II": 2, "III": 3}[head], *map(int, rest))
+
+
+# --- math ----------------------------------------------------------------------------------
+_MATH_RE = re.compile(r"(?<!\\)\$\$(.+?)(?<!\\)\$\$|(?<!\\)\$(?!\$)(.+?)(?<!\\)\$", re.S)
+_CODE_RE = re.compile(r"```.*?```|`[^`\n]*`", re.S)
+# Characters Markdown would read inside MathML text (the converter leaves letters and some
+# punctuation bare): written as character references, they reach the browser unchanged.
+_MD_SPECIAL = {c: f"&#{ord(c)};" for c in "*_~`[]\\|<>$"}
+
+
+class MathError(ValueError):
+    """Unbalanced $ or LaTeX that latex2mathml refuses; offset = index in the text."""
+
+    def __init__(self, message: str, offset: int):
+        super().__init__(message)
+        self.offset = offset
+
+
+def _mathml(latex: str, display: bool) -> str:
+    html = _latex_to_mathml(latex.strip(), display="block" if display else "inline")
+    return re.sub(r">([^<]+)<", lambda m: ">" + "".join(_MD_SPECIAL.get(c, c) for c in m.group(1)) + "<",
+                  html.replace("\n", ""))
+
+
+def markdown_with_mathml(text: str) -> str:
+    """Markdown with $…$ (inline) and $$…$$ (display) LaTeX replaced by MathML; code spans
+    and blocks are left alone, \\$ is a dollar sign. Raises MathError."""
+    out, pos = [], 0
+    for code in list(_CODE_RE.finditer(text)) + [None]:
+        end = code.start() if code else len(text)
+        out.append(_convert_math(text[pos:end], pos))
+        if code:
+            out.append(code.group(0))
+            pos = code.end()
+    return "".join(out)
+
+
+def _convert_math(text: str, base: int) -> str:
+    out, pos = [], 0
+    for m in _MATH_RE.finditer(text):
+        out.append(text[pos:m.start()])
+        latex, display = (m.group(1), True) if m.group(1) is not None else (m.group(2), False)
+        try:
+            out.append(_mathml(latex, display))
+        except Exception as exc:  # latex2mathml raises its own exception types
+            raise MathError(f"LaTeX {latex.strip()!r} cannot be converted: {exc}", base + m.start()) from None
+        pos = m.end()
+    rest = text[pos:]
+    stray = re.search(r"(?<!\\)\$", rest)
+    if stray:
+        raise MathError("unbalanced $ (write \\$ for a dollar sign)", base + pos + stray.start())
+    out.append(rest)
+    return "".join(out).replace("\\$", "$")
+
+
+# --- YAML with line numbers ----------------------------------------------------------------
+class _Doc:
+    """The front matter as Python values plus the line of every node, by field path."""
+
+    def __init__(self, where: str, first_line: int):
+        self.where, self.first_line = where, first_line
+        self.lines: dict[str, int] = {}
+
+    def error(self, path: str, message: str) -> LessonError:
+        line = self.lines.get(path)
+        while line is None and path:
+            path_up = re.sub(r"(\.[^.\[]+|\[\d+\])$", "", path)
+            if path_up == path:
+                break
+            path, line = path_up, self.lines.get(path_up)
+        line = self.first_line if line is None else line
+        return LessonError(f"{self.where}:{line}: field '{path or '(front matter)'}': {message}")
+
+    def plain(self, node: yaml.Node, path: str) -> Any:
+        self.lines.setdefault(path, self.first_line + node.start_mark.line)
+        if isinstance(node, yaml.MappingNode):
+            out = {}
+            for key_node, value_node in node.value:
+                if not isinstance(key_node, yaml.ScalarNode):
+                    raise self.error(path, "keys must be plain names")
+                key = key_node.value
+                sub = f"{path}.{key}" if path else key
+                self.lines[sub] = self.first_line + key_node.start_mark.line
+                if key in out:
+                    raise self.error(sub, "given twice")
+                out[key] = self.plain(value_node, sub)
+            return out
+        if isinstance(node, yaml.SequenceNode):
+            return [self.plain(item, f"{path}[{i}]") for i, item in enumerate(node.value)]
+        return _scalar(node)
+
+
+_FLOAT_RE = re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$")
+
+
+def _scalar(node: yaml.ScalarNode) -> Any:
+    """A scalar as YAML 1.2 reads it (2e-4 is a number; yes/no stay text)."""
+    text = node.value
+    if node.style in ("'", '"', "|", ">"):
+        return text
+    if text in ("true", "True"):
+        return True
+    if text in ("false", "False"):
+        return False
+    if text in ("null", "~", ""):
+        return None
+    if re.fullmatch(r"[-+]?\d+", text):
+        return int(text)
+    if _FLOAT_RE.match(text):
+        return float(text)
+    return text
+
+
+# --- loading --------------------------------------------------------------------------------
+def _show(path: Path) -> str:
+    try:
+        return str(path.resolve().relative_to(ROOT))
+    except ValueError:
+        return str(path)
+
+
+def _split(text: str, where: str) -> tuple[str, str, int]:
+    """(front matter, body, line of the body's first line)."""
+    lines = text.splitlines(keepends=True)
+    if not lines or lines[0].strip() != "---":
+        raise LessonError(f"{where}:1: field '(front matter)': a lesson starts with a line '---', "
+                          f"then YAML, then a line '---', then the Markdown text")
+    for i in range(1, len(lines)):
+        if lines[i].strip() == "---":
+            return "".join(lines[1:i]), "".join(lines[i + 1:]), i + 2
+    raise LessonError(f"{where}:1: field '(front matter)': no closing '---' line")
+
+
+def _keys(doc: _Doc, value: Any, path: str, spec: dict[str, bool]) -> dict:
+    if not isinstance(value, dict):
+        raise doc.error(path, f"must be a mapping with {', '.join(spec)}")
+    for key in value:
+        if key not in spec:
+            raise doc.error(f"{path}.{key}" if path else key,
+                            f"unknown field (allowed: {', '.join(spec)})")
+    for key, required in spec.items():
+        if required and key not in value:
+            raise doc.error(path, f"missing field '{key}'")
+    return value
+
+
+def _number(doc: _Doc, value: Any, path: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise doc.error(path, f"must be a number, got {value!r}")
+    return float(value)
+
+
+def _text(doc: _Doc, value: Any, path: str) -> str:
+    if not isinstance(value, str) or not value.strip():
+        raise doc.error(path, f"must be a non-empty text, got {value!r}")
+    return value.strip()
+
+
+def _param(doc: _Doc, name: Any, path: str) -> str:
+    if name not in JOINT_STEP_PARAMS:
+        raise doc.error(path, f"unknown parameter {name!r} (allowed: {', '.join(JOINT_STEP_PARAMS)})")
+    return name
+
+
+def _in_spec(doc: _Doc, name: str, value: float, path: str) -> float:
+    spec = JOINT_STEP_PARAMS[name]
+    if not spec.lo <= value <= spec.hi:
+        raise doc.error(path, f"{value:g} is outside the range of {name}: {spec.lo:g} … {spec.hi:g} "
+                              f"{spec.unit}".rstrip())
+    return value
+
+
+def _math(doc: _Doc, text: str, path: str) -> str:
+    try:
+        return markdown_with_mathml(text)
+    except MathError as exc:
+        raise doc.error(path, str(exc)) from None
+
+
+def _scenario(doc: _Doc, raw: Any, robot_name: str) -> Scenario:
+    from app.physics.robot import load_robot
+
+    s = _keys(doc, raw, "scenario", _SCENARIO_KEYS)
+    if s["experiment"] not in EXPERIMENTS:
+        raise doc.error("scenario.experiment", f"unknown experiment {s['experiment']!r} "
+                                               f"(allowed: {', '.join(EXPERIMENTS)})")
+    if s["controller"] not in CONTROLLERS:
+        raise doc.error("scenario.controller", f"unknown controller {s['controller']!r} "
+                                               f"(allowed: {', '.join(CONTROLLERS)})")
+    robot = load_robot(robot_name)
+    joint = s["joint"]
+    if isinstance(joint, bool) or not isinstance(joint, int) or not 1 <= joint <= robot.nq:
+        raise doc.error("scenario.joint", f"must be a joint number 1 … {robot.nq} of {robot.name}, "
+                                          f"got {joint!r}")
+    duration = _number(doc, s.get("duration", 1.0), "scenario.duration")
+    if not 0 < duration <= 10:
+        raise doc.error("scenario.duration", f"must be in 0 … 10 s, got {duration:g}")
+    fixed = s.get("fixed") or {}
+    if not isinstance(fixed, dict):
+        raise doc.error("scenario.fixed", "must be a mapping of parameter: value")
+    pairs = []
+    for name, value in fixed.items():
+        path = f"scenario.fixed.{name}"
+        _param(doc, name, path)
+        pairs.append((name, _in_spec(doc, name, _number(doc, value, path), path)))
+    return Scenario(s["experiment"], joint, s["controller"], duration, tuple(pairs))
+
+
+def _slider(doc: _Doc, raw: Any, i: int) -> Slider:
+    path = f"sliders[{i}]"
+    s = _keys(doc, raw, path, _SLIDER_KEYS)
+    name = _param(doc, s["name"], f"{path}.name")
+    lo, hi, step, initial = (_number(doc, s[k], f"{path}.{k}") for k in ("min", "max", "step", "initial"))
+    scale = _number(doc, s.get("scale", 1.0), f"{path}.scale")
+    for key, value in (("min", lo), ("max", hi)):
+        _in_spec(doc, name, value, f"{path}.{key}")
+    if not lo < hi:
+        raise doc.error(f"{path}.max", f"must be above min = {lo:g}, got {hi:g}")
+    if not 0 < step <= hi - lo:
+        raise doc.error(f"{path}.step", f"must be in 0 … max − min = {hi - lo:g}, got {step:g}")
+    if not lo <= initial <= hi:
+        raise doc.error(f"{path}.initial", f"{initial:g} is outside min … max = {lo:g} … {hi:g}")
+    if not scale > 0:
+        raise doc.error(f"{path}.scale", f"must be > 0, got {scale:g}")
+    unit = s["unit"]
+    if not isinstance(unit, str):
+        raise doc.error(f"{path}.unit", f"must be a text (\"\" for none), got {unit!r}")
+    group = _text(doc, s.get("group", "Parameters"), f"{path}.group")
+    return Slider(name, _text(doc, s["symbol"], f"{path}.symbol"), unit.strip(), lo, hi, step, initial,
+                  group, scale)
+
+
+def _exercise(doc: _Doc, raw: Any, i: int, sliders: dict[str, Slider]) -> Exercise:
+    path = f"exercises[{i}]"
+    e = _keys(doc, raw, path, _EXERCISE_KEYS)
+    question = _math(doc, _text(doc, e["question"], f"{path}.question"), f"{path}.question")
+    c = _keys(doc, e["check"], f"{path}.check", _CHECK_KEYS)
+    quantity = c["quantity"]
+    if quantity not in QUANTITIES:
+        raise doc.error(f"{path}.check.quantity", f"unknown quantity {quantity!r} "
+                                                   f"(allowed: {', '.join(QUANTITIES)})")
+    values = {k: _number(doc, c[k], f"{path}.check.{k}") for k in ("target", "tol", "min", "max") if k in c}
+    if ("target" in values) != ("tol" in values):
+        raise doc.error(f"{path}.check", "give target and tol together")
+    if "target" in values and ("min" in values or "max" in values):
+        raise doc.error(f"{path}.check", "give either target + tol or min/max, not both")
+    if not values:
+        raise doc.error(f"{path}.check", "give target + tol, or min and/or max")
+    if "tol" in values and not values["tol"] > 0:
+        raise doc.error(f"{path}.check.tol", f"must be > 0, got {values['tol']:g}")
+    given = e.get("given") or {}
+    if not isinstance(given, dict):
+        raise doc.error(f"{path}.given", "must be a mapping of slider name: value")
+    pairs = []
+    for name, value in given.items():
+        gpath = f"{path}.given.{name}"
+        if name not in sliders:
+            raise doc.error(gpath, f"no slider {name!r} in this lesson (sliders: {', '.join(sliders)})")
+        v = _number(doc, value, gpath)
+        if not sliders[name].min <= v <= sliders[name].max:
+            raise doc.error(gpath, f"{v:g} is outside the slider's range "
+                                   f"{sliders[name].min:g} … {sliders[name].max:g}")
+        pairs.append((name, v))
+    return Exercise(question, Check(quantity, **values), tuple(pairs))
+
+
+def load_lesson(path: Path) -> Lesson:
+    """One lesson file, fully checked (robot, joint, ranges, views, math). Raises LessonError."""
+    from app.physics.robot import RobotFileError, list_robots
+
+    path = Path(path)
+    where = _show(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise LessonError(f"{where}:1: field '(file)': cannot be read: {exc}") from None
+    front, body, body_line = _split(text, where)
+    doc = _Doc(where, first_line=2)
+    try:
+        node = yaml.compose(front, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+        line = 2 + (mark.line if mark else 0)
+        src = front.splitlines()
+        key = None
+        for j in range(min(line - 2, len(src) - 1), -1, -1):
+            m = re.match(r"\s*-?\s*([A-Za-z_][\w]*)\s*:", src[j]) if src else None
+            if m:
+                key = m.group(1)
+                break
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise LessonError(f"{where}:{line}: field '{key or '(front matter)'}': not valid YAML: {problem}") from None
+    if node is None:
+        raise LessonError(f"{where}:2: field '(front matter)': empty")
+    raw = _keys(doc, doc.plain(node, ""), "", _LESSON_KEYS)
+
+    lesson_id = raw["id"]
+    if not isinstance(lesson_id, str) or not _ID_RE.match(lesson_id):
+        raise doc.error("id", f"must be lower-case letters, digits and '-', got {lesson_id!r}")
+    if lesson_id != path.stem:
+        raise doc.error("id", f"must be the file's name '{path.stem}' (lessons are found by id), "
+                              f"got {lesson_id!r}")
+    chapter = raw["chapter"]
+    if not isinstance(chapter, str) or not _CHAPTER_RE.match(chapter):
+        raise doc.error("chapter", f"must be the course's numbering like \"I.2.2\" (quoted), got {chapter!r}")
+    title = _text(doc, raw["title"], "title")
+    if raw["robot"] not in list_robots():
+        raise doc.error("robot", f"unknown robot {raw['robot']!r} (robots: {', '.join(list_robots())})")
+    try:
+        scenario = _scenario(doc, raw["scenario"], raw["robot"])
+    except RobotFileError as exc:
+        raise doc.error("robot", str(exc)) from None
+
+    if not isinstance(raw["sliders"], list) or not raw["sliders"]:
+        raise doc.error("sliders", "must be a list of at least one slider")
+    sliders = tuple(_slider(doc, s, i) for i, s in enumerate(raw["sliders"]))
+    names = [s.name for s in sliders]
+    for i, s in enumerate(sliders):
+        if names.index(s.name) != i:
+            raise doc.error(f"sliders[{i}].name", f"slider {s.name!r} is given twice")
+        if s.name in dict(scenario.fixed):
+            raise doc.error(f"sliders[{i}].name", f"{s.name!r} is also fixed in scenario.fixed")
+    if scenario.controller != "pid" and "Ki" in names:
+        raise doc.error(f"sliders[{names.index('Ki')}].name", "Ki needs scenario.controller: pid")
+
+    views = raw["views"]
+    if not isinstance(views, list) or not views:
+        raise doc.error("views", f"must be a list of views among {', '.join(VIEW_NAMES)}")
+    for i, v in enumerate(views):
+        if v not in VIEW_NAMES:
+            raise doc.error(f"views[{i}]", f"unknown view {v!r} (allowed: {', '.join(VIEW_NAMES)})")
+        if views.index(v) != i:
+            raise doc.error(f"views[{i}]", f"view {v!r} is given twice")
+
+    raw_ex = raw.get("exercises") or []
+    if not isinstance(raw_ex, list):
+        raise doc.error("exercises", "must be a list")
+    by_name = {s.name: s for s in sliders}
+    exercises = tuple(_exercise(doc, e, i, by_name) for i, e in enumerate(raw_ex))
+    if exercises and "exercise" not in views:
+        raise doc.error("views", "the lesson has exercises: add the view 'exercise'")
+
+    try:
+        body_md = markdown_with_mathml(body)
+    except MathError as exc:
+        line = body_line + body.count("\n", 0, exc.offset)
+        raise LessonError(f"{where}:{line}: field 'body': {exc}") from None
+    return Lesson(lesson_id, chapter, title, raw["robot"], scenario, sliders, tuple(views), exercises,
+                  body_md, path)
+
+
+def load_lessons(directory: Path = LESSONS_DIR) -> dict[str, Lesson]:
+    """Every lessons/*.md, in the course's order (chapter, then id). Raises LessonError on the
+    first malformed file (so the server does not start with a broken lesson)."""
+    directory = Path(directory)
+    files = sorted(directory.glob("*.md"))
+    if not files:
+        raise LessonError(f"{_show(directory)}:0: field '(directory)': no lesson files (*.md)")
+    lessons = [load_lesson(p) for p in files]
+    lessons.sort(key=lambda le: (chapter_key(le.chapter), le.id))
+    return {le.id: le for le in lessons}

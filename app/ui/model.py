@@ -1,0 +1,212 @@
+"""What the page computes, without the page: a lesson and slider values → the experiment → the
+linear analysis (cheap, shown at once) → the simulated robot (a moment later).
+
+Pure data: no viser here, so tests and the benchmark call the same functions the page does.
+Motor side throughout (θ = θ_m = q/r), the course's convention: angles of the plots are
+θ − θ*(0⁻), the motor angle measured from the reference before the step.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import control as ct
+import numpy as np
+
+from app import experiments
+from app.analysis import linear
+from app.experiments import JOINT_STEP_PARAMS, JointStep
+from app.lessons import Lesson
+from app.params import ParamError
+from app.physics.robot import Robot, load_robot
+from app.physics.simulator import SimResult
+
+PREDICTION_POINTS = 501      # samples of the linear step response drawn over the simulation
+LOCUS_POINTS = 120           # gains per root locus (plus the special ones python-control adds)
+
+
+@functools.lru_cache(maxsize=64)
+def _geared(robot_name: str, joint: int, r: float) -> Robot:
+    return experiments.with_gear(load_robot(robot_name), joint, r)
+
+
+def experiment(lesson: Lesson, values: dict[str, float]) -> JointStep:
+    """The lesson's experiment at these slider values (SI). Unknown names or values outside
+    JOINT_STEP_PARAMS raise ParamError."""
+    sc = lesson.scenario
+    params = dict(sc.fixed)
+    params.update(values)
+    for name, value in params.items():
+        if name not in JOINT_STEP_PARAMS:
+            raise ParamError(f"unknown parameter {name!r}")
+        JOINT_STEP_PARAMS[name].check(float(value))
+    k = sc.joint - 1
+    r = params.pop("r", None)
+    robot = load_robot(lesson.robot) if r is None else _geared(lesson.robot, k, float(r))
+    return JointStep(robot=robot, joint=k, controller=sc.controller, duration=sc.duration,
+                     **{name: float(v) for name, v in params.items()})
+
+
+@dataclass(frozen=True)
+class JEff:
+    """J_eff = J_m + r² d_kk(q) of the stepped joint over the joint ranges, at the current r."""
+
+    min: float
+    mean: float
+    worst: float
+
+
+def j_eff_range(robot: Robot, k: int) -> JEff:
+    """d_kk does not depend on r: sample it once (with the robot file's gear) and rescale."""
+    base = load_robot(robot.name)
+    rng = base.j_eff_range(k)
+    a0, a = base.actuators[k], robot.actuators[k]
+    scale = (a.r / a0.r) ** 2
+    f = lambda J: a.Jm + (J - a0.Jm) * scale  # noqa: E731
+    return JEff(f(rng.min), f(rng.mean), f(rng.worst))
+
+
+@dataclass(frozen=True, eq=False)
+class Analysis:
+    """The linear model of the stepped joint at the resolved experiment, and its prediction.
+
+    t, theta: the prediction drawn over the simulation, θ(t) − θ*(0⁻) = step·y_F(t) − ε_pos
+    (y_F the unit step response of Θ/Θ*, ε_pos the rest error under the load d0 before the
+    step; 0 with an integrator). metrics: step metrics of the linear model (None if unstable).
+    """
+
+    exp: JointStep
+    loops: tuple[linear.JointLoop, ...]
+    d0: float
+    q0: np.ndarray
+    stable: bool
+    poles: np.ndarray
+    zeta_wn: tuple[float, float] | None
+    eps_pos: float | None
+    t: np.ndarray
+    theta: np.ndarray
+    metrics: linear.StepMetrics
+    j_eff: JEff
+
+    @property
+    def loop(self) -> linear.JointLoop:
+        return self.loops[self.exp.joint]
+
+    @property
+    def actuator(self):
+        return self.exp.robot.actuators[self.exp.joint]
+
+    @cached_property
+    def locus_kp(self) -> linear.RootLocus:
+        return linear.root_locus(self.loop, "Kp", points=LOCUS_POINTS)
+
+    @cached_property
+    def locus_kd(self) -> linear.RootLocus:
+        return linear.root_locus(self.loop, "Kd", points=LOCUS_POINTS)
+
+    def locus(self, gain: str) -> linear.RootLocus:
+        return {"Kp": lambda: self.locus_kp, "Kd": lambda: self.locus_kd}[gain]()
+
+    @cached_property
+    def bode(self) -> linear.BodeData | None:
+        """None when there is no loop (K_p = K_d = K_i = 0)."""
+        try:
+            return linear.bode_data(self.loop)
+        except ValueError:
+            return None
+
+
+def _metrics_horizon(poles: np.ndarray, duration: float) -> np.ndarray:
+    slow = float(np.min(-poles.real)) if poles.size else 1.0
+    t_end = min(max(duration, 10.0 / max(slow, 1e-6)), 200.0)
+    return np.linspace(0.0, t_end, 1001)
+
+
+def analyse(exp: JointStep) -> Analysis:
+    """Resolve the experiment and run the linear analysis (ms; the root loci and the Bode
+    diagram are computed when first asked for)."""
+    exp, loops = experiments.resolve(exp)
+    k = exp.joint
+    loop = loops[k]
+    q0 = exp.robot.q_home()
+    q1 = q0.copy()
+    q1[k] += exp.robot.actuators[k].r * exp.step
+    d0 = float(exp.robot.gravity(q1)[k])
+    stable = linear.is_stable(loop)
+    poles = linear.closed_loop_poles(loop)
+    eps = linear.eps_pos(loop, d0)
+    t = np.linspace(0.0, exp.duration, PREDICTION_POINTS)
+    y = np.asarray(ct.step_response(linear.closed_loop_reference(loop), T=t).outputs, dtype=float)
+    theta = exp.step * y - (eps or 0.0)
+    metrics = linear.step_metrics(loop, exp.step, T=_metrics_horizon(poles, exp.duration)) if stable else \
+        linear.StepMetrics(None, None, None, None, None, None, False, t, theta)
+    return Analysis(exp, tuple(loops), d0, q0, stable, poles, linear.zeta_wn(loop), eps, t, theta,
+                    metrics, j_eff_range(exp.robot, k))
+
+
+@dataclass(frozen=True, eq=False)
+class Simulation:
+    """The full nonlinear robot with its motors, t = 0 at the step. theta, theta_ref: θ and θ*
+    of the stepped joint minus θ*(0⁻) [rad, motor side]; v: its armature voltage [V]."""
+
+    result: SimResult
+    q_before: float
+    metrics: dict
+    t: np.ndarray
+    theta: np.ndarray
+    theta_ref: np.ndarray
+    v: np.ndarray
+
+    @property
+    def q(self) -> np.ndarray:
+        """Link positions, one row per step (for the 3D replay)."""
+        return self.result.q
+
+
+def simulate(a: Analysis) -> Simulation:
+    """Tens of milliseconds to a few tenths of a second (the arm settles before the step)."""
+    exp = a.exp
+    res, q_before = experiments.simulate(exp, list(a.loops))
+    m = experiments.metrics(exp, res, q_before)
+    k, r = exp.joint, exp.robot.actuators[exp.joint].r
+    ref0 = a.q0[k] / r
+    return Simulation(res, q_before, m, res.t, res.q[:, k] / r - ref0, res.q_ref[:, k] / r - ref0,
+                      res.v[:, k])
+
+
+# --- the quantities an exercise can check (app.lessons.QUANTITIES names them) --------------
+def _finite(x) -> float | None:
+    return float(x) if x is not None and math.isfinite(x) else None
+
+
+def _sim(key: str, f=lambda x: x):
+    return lambda a, s: None if s is None or s.metrics.get(key) is None else _finite(f(s.metrics[key]))
+
+
+QUANTITY_GETTERS = {
+    "zeta": lambda a, s: a.zeta_wn[0] if a.zeta_wn else None,
+    "wn": lambda a, s: a.zeta_wn[1] if a.zeta_wn else None,
+    "eps_pos": lambda a, s: a.eps_pos,
+    "overshoot_pct_pred": lambda a, s: _finite(a.metrics.overshoot_pct) if a.stable else None,
+    "settling_time_pred": lambda a, s: _finite(a.metrics.settling_time) if a.stable else None,
+    "phase_margin": lambda a, s: _finite(a.bode.pm) if a.bode else None,
+    "overshoot_pct": _sim("overshoot_pct"),
+    "settling_time": _sim("settling_time"),
+    "final_error": _sim("final_error"),
+    "abs_final_error": _sim("final_error", abs),
+    "peak_voltage": _sim("peak_voltage"),
+}
+
+
+def quantity(name: str, a: Analysis, s: Simulation | None) -> float | None:
+    return QUANTITY_GETTERS[name](a, s)
+
+
+def given_met(lesson: Lesson, given: tuple[tuple[str, float], ...], values: dict[str, float]) -> list[str]:
+    """Names of the exercise's held values that the sliders do not hold (within half a step)."""
+    return [name for name, v in given
+            if abs(values.get(name, math.nan) - v) > 0.5 * lesson.slider(name).step + 1e-12 or
+            math.isnan(values.get(name, math.nan))]
+
