@@ -165,9 +165,10 @@ class Simulator:
         lim, b_imp = self.limit, self._b_imp
         scale = 1.0 / r if voltage else np.ones(n)
         ff_gain = self.R * r / Km if voltage else np.ones(n)  # link torque → holding voltage
-        # The step is linear in the state x = [q, q̇, i] but for the rigid body (see the docstring):
-        #   τ_rhs = c_u·u + W x − f_c(q̇) − d,   x⁺ = M x + P q̈ + [0, 0, g_el·u]
-        # with W x = c_i·i − B_imp·q̇ and, from q̇⁺ = q̇ + h q̈, q⁺ = q + h q̇⁺,
+        # The step is linear in the state x = [q, q̇, i] and the held command u, but for the rigid
+        # body (see the docstring). With z = [x, u]:
+        #   τ_rhs = W z − f_c(q̇) − d,   x⁺ = M z + P q̈,
+        # W z = c_u·u + c_i·i − B_imp·q̇, and from q̇⁺ = q̇ + h q̈, q⁺ = q + h q̇⁺,
         # i⁺ = e_i·i + g_el·u − c_q·q̇⁺. Three small matrix products replace a dozen vector ops.
         I = np.eye(n)
         Z = np.zeros((n, n))
@@ -177,10 +178,9 @@ class Simulator:
             c_i, c_u, c_q = Km / r * e_i, Km / r * g_el, g_el * self.Kb / r
         else:
             g_el, e_i, c_i, c_u, c_q = np.zeros(n), np.zeros(n), np.zeros(n), np.ones(n), np.zeros(n)
-        W = np.hstack([Z, -np.diag(b_imp), np.diag(c_i)])
-        M = np.block([[I, h * I, Z], [Z, I, Z], [Z, -np.diag(c_q), np.diag(e_i)]])
+        W = np.hstack([Z, -np.diag(b_imp), np.diag(c_i), np.diag(c_u)])
+        M = np.block([[I, h * I, Z, Z], [Z, I, Z, Z], [Z, -np.diag(c_q), np.diag(e_i), np.diag(g_el)]])
         P = np.vstack([h * h * I, h * I, -h * np.diag(c_q)])
-        c_x = np.zeros(3 * n)
         coulomb = bool(np.any(self._tc_pos) or np.any(self._tc_neg))
         # regularised Coulomb friction: slope k_f below v_s, then T_c+ (q̇ > 0) or −T_c− (q̇ < 0)
         tc_neg, tc_pos = -self._tc_neg, self._tc_pos
@@ -188,9 +188,9 @@ class Simulator:
         neg_lim = -lim
         blow2 = blowup**2
 
-        # the state x = [q, q̇, i] in one array (q, qd, i are views into it), logged in one row
-        x = np.zeros(3 * n)
-        q, qd, i = x[:n], x[n:2 * n], x[2 * n:]
+        # z = [q, q̇, i, u] in one array; x, q, qd, held are views into it; x is logged in one row
+        z = np.zeros(4 * n)
+        x, q, qd, held = z[:3 * n], z[:n], z[n:2 * n], z[3 * n:]
         q[:] = self.robot.q_home() if q0 is None else q0
         if qd0 is not None:
             qd[:] = qd0
@@ -228,8 +228,7 @@ class Simulator:
                     controller.commit(u - ff)
                 u_log[j] = u
                 demand_log[j] = demand
-                tau_u = c_u * u
-                c_x[2 * n:] = g_el * u
+                held[:] = u
             x_log[k] = x
             if not x.dot(x) < blow2:  # |q|, |q̇| or |i| beyond bound; also catches NaN
                 stable, t_bad, last = False, k * h, k
@@ -237,12 +236,12 @@ class Simulator:
             if k == n_steps:
                 break
             # --- one step of the plant over [t, t + h) -------------------------------------
-            tau_rhs = tau_u + W.dot(x)
+            tau_rhs = W.dot(z)
             if coulomb:
                 tau_rhs -= np.minimum(np.maximum(qd * k_f, tc_neg), tc_pos)
             if disturbance is not None:
                 tau_rhs -= disturbance(k * h, q, qd, q_ref)
-            x[:] = M.dot(x) + P.dot(aba(model, data, q, qd, tau_rhs)) + c_x
+            x[:] = M.dot(z) + P.dot(aba(model, data, q, qd, tau_rhs))
         reason = "" if stable else "the motion diverged (the state [q, q̇, i] grew without bound)"
         end = last + 1
         rows = np.arange(end) // m            # the control sample acting at each step
