@@ -81,12 +81,91 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--duration", type=float, default=2.0, help="seconds after the step")
     run.add_argument("--json", action="store_true", help="print one JSON object")
     run.set_defaults(func=cmd_run)
+    add_serve_parsers(sub)
+    add_shoot_parser(sub)
     return ap
+
+
+# --- armlab serve | lessons (the web lab) ------------------------------------------------------
+def cmd_serve(args: argparse.Namespace) -> int:
+    from app.lessons import LessonError
+    from app.ui.server import LabServer, PortInUse
+
+    try:
+        lab = LabServer().start(args.lesson, host=args.host, port=args.port)
+    except (LessonError, PortInUse) as e:
+        print(f"armlab: error: {e}", file=sys.stderr)
+        return 2
+    n = len(lab.lessons)
+    print(f"armlab: serving {n} lesson{'s' * (n != 1)} on {lab.url} (Ctrl+C stops)", flush=True)
+    lab.wait()
+    return 0
+
+
+def cmd_lessons(args: argparse.Namespace) -> int:
+    from app.lessons import LessonError, load_lessons
+
+    try:
+        lessons = load_lessons()
+    except LessonError as e:
+        print(f"armlab: error: {e}", file=sys.stderr)
+        return 2
+    if args.json:
+        json.dump([{"id": le.id, "chapter": le.chapter, "title": le.title, "robot": le.robot,
+                    "joint": le.scenario.joint, "controller": le.scenario.controller,
+                    "sliders": [s.name for s in le.sliders], "views": list(le.views),
+                    "exercises": len(le.exercises), "file": str(le.source)} for le in lessons.values()],
+                  sys.stdout, indent=2, ensure_ascii=False)
+        print()
+        return 0
+    for le in lessons.values():
+        print(f"{le.id:<24}{le.chapter:<8}{le.title}")
+        print(f"{'':<32}{le.robot} joint {le.scenario.joint}, {le.scenario.controller}; "
+              f"sliders {', '.join(s.name for s in le.sliders)}; {len(le.exercises)} exercises")
+    return 0
+
+
+def add_serve_parsers(sub) -> None:
+    serve = sub.add_parser("serve", help="serve the lessons to browsers (one live session each)")
+    serve.add_argument("--lesson", metavar="ID", help="the lesson a new browser opens (see `armlab lessons`)")
+    serve.add_argument("--host", default="127.0.0.1",
+                       help="interface to listen on (default 127.0.0.1; 0.0.0.0 = every network, no login)")
+    serve.add_argument("--port", type=int, default=8080, help="TCP port (refused if taken)")
+    serve.set_defaults(func=cmd_serve)
+    lessons = sub.add_parser("lessons", help="list the lesson files (checked as the server would)")
+    lessons.add_argument("--json", action="store_true", help="print one JSON list")
+    lessons.set_defaults(func=cmd_lessons)
+
+
+# --- armlab shoot (screenshots in headless Chromium) ---------------------------------------------
+def cmd_shoot(args: argparse.Namespace) -> int:
+    from app.lessons import LessonError
+    from app.ui.shoot import shoot
+
+    try:
+        paths = shoot(args.lesson, all_lessons=args.all, out_dir=args.out, sets=args.set or [])
+    except (LessonError, FileNotFoundError) as e:
+        print(f"armlab: error: {e}", file=sys.stderr)
+        return 2
+    for path in paths:
+        print(path, flush=True)
+    return 0
+
+
+def add_shoot_parser(sub) -> None:
+    shoot = sub.add_parser("shoot", help="screenshot lessons in headless Chromium (1280×800 PNG each)")
+    which = shoot.add_mutually_exclusive_group()
+    which.add_argument("--lesson", metavar="ID", help="the lesson to shoot (default: the first)")
+    which.add_argument("--all", action="store_true", help="every lesson")
+    shoot.add_argument("--out", default="shots", metavar="DIR", help="directory for <lesson-id>.png (default shots/)")
+    shoot.add_argument("--set", action="append", metavar="NAME=VALUE",
+                       help="a slider of the lesson, SI value (e.g. Kp=30); repeatable")
+    shoot.set_defaults(func=cmd_shoot)
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    if getattr(args, "duration", 1.0) is not None and not (0 < args.duration <= 60):
+    if getattr(args, "duration", None) is not None and not (0 < args.duration <= 60):
         print("armlab: error: --duration must be in 0 … 60 s", file=sys.stderr)
         return 2
     try:

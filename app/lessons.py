@@ -436,6 +436,24 @@ def _exercise(doc: _Doc, raw: Any, i: int, sliders: dict[str, Slider]) -> Exerci
     return Exercise(question, Check(quantity, **values), tuple(pairs))
 
 
+def _yaml_error(exc: yaml.YAMLError, front: str, where: str) -> LessonError:
+    """file:line: field 'key': … from a YAML error; the line is where the construct that failed
+    began (an unclosed bracket, a bad indent), the key the nearest one at or above it."""
+    marks = [m for m in (getattr(exc, "context_mark", None), getattr(exc, "problem_mark", None)) if m]
+    line0 = marks[0].line if marks else 0
+    src = front.splitlines()
+    key = None
+    for j in range(min(line0, len(src) - 1), -1, -1):
+        m = re.match(r"\s*-?\s*([A-Za-z_]\w*)\s*:", src[j])
+        if m:
+            key = m.group(1)
+            break
+    problem = getattr(exc, "problem", None) or str(exc)
+    if len(marks) == 2 and marks[1].line != marks[0].line:
+        problem += f" (noticed on line {2 + marks[1].line})"
+    return LessonError(f"{where}:{2 + line0}: field '{key or '(front matter)'}': not valid YAML: {problem}")
+
+
 def load_lesson(path: Path) -> Lesson:
     """One lesson file, fully checked (robot, joint, ranges, views, math). Raises LessonError."""
     from app.physics.robot import RobotFileError, list_robots
@@ -451,17 +469,7 @@ def load_lesson(path: Path) -> Lesson:
     try:
         node = yaml.compose(front, Loader=yaml.SafeLoader)
     except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
-        line = 2 + (mark.line if mark else 0)
-        src = front.splitlines()
-        key = None
-        for j in range(min(line - 2, len(src) - 1), -1, -1):
-            m = re.match(r"\s*-?\s*([A-Za-z_][\w]*)\s*:", src[j]) if src else None
-            if m:
-                key = m.group(1)
-                break
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise LessonError(f"{where}:{line}: field '{key or '(front matter)'}': not valid YAML: {problem}") from None
+        raise _yaml_error(exc, front, where) from None
     if node is None:
         raise LessonError(f"{where}:2: field '(front matter)': empty")
     raw = _keys(doc, doc.plain(node, ""), "", _LESSON_KEYS)
@@ -492,8 +500,8 @@ def load_lesson(path: Path) -> Lesson:
             raise doc.error(f"sliders[{i}].name", f"slider {s.name!r} is given twice")
         if s.name in dict(scenario.fixed):
             raise doc.error(f"sliders[{i}].name", f"{s.name!r} is also fixed in scenario.fixed")
-    if scenario.controller != "pid" and "Ki" in names:
-        raise doc.error(f"sliders[{names.index('Ki')}].name", "Ki needs scenario.controller: pid")
+    if not scenario.controller.startswith("pid") and "Ki" in names:
+        raise doc.error(f"sliders[{names.index('Ki')}].name", "Ki needs a PID controller (scenario.controller)")
 
     views = raw["views"]
     if not isinstance(views, list) or not views:

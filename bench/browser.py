@@ -27,10 +27,6 @@ _ARM_KEY_JS = r"""
 """
 
 
-def _serve_argv(extra: list[str] | None = None) -> list[str]:
-    return [sys.executable, "-m", "app.cli", "serve", "--host", "127.0.0.1", "--port", str(B.free_port()), *(extra or [])]
-
-
 def e2e_latency(url: str, n: int = 50, slider: str | None = None, timeout: float = 30.0) -> list[float]:
     """n slider steps (ArrowRight, turning at the ends of the range), each timed from keydown to
     the last chart redrawn for the computation it triggered; seconds."""
@@ -72,7 +68,7 @@ def time_to_ready(argv: list[str] | None = None, path: str = "/", timeout: float
         try:
             page = B.new_page(browser)
             t0 = time.perf_counter()
-            with B.ServeProcess(argv or _serve_argv(), timeout=timeout) as srv:
+            with B.ServeProcess(argv or B.serve_argv(), timeout=timeout) as srv:
                 page.goto(srv.url + path)
                 B.wait_ready(page, timeout=timeout)
                 return time.perf_counter() - t0
@@ -96,11 +92,11 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     extra = ["--lesson", args.lesson] if args.lesson else []
 
-    ready = [time_to_ready(_serve_argv(extra)) for _ in range(args.ready_repeat)]
+    ready = [time_to_ready([*B.serve_argv(), *extra]) for _ in range(args.ready_repeat)]
     print(f"time to ready (armlab serve → page ready), {len(ready)} starts: "
           f"min {min(ready):.2f} s, median {statistics.median(ready):.2f} s, max {max(ready):.2f} s")
 
-    with B.ServeProcess(_serve_argv(extra)) as srv:
+    with B.ServeProcess([*B.serve_argv(), *extra]) as srv:
         lat = e2e_latency(srv.url, n=args.n, slider=args.slider)
     ms = [x * 1000 for x in lat]
     print(f"e2e latency (key press → last chart redrawn), n={len(ms)}: "

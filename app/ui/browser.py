@@ -42,11 +42,17 @@ READY_TIMEOUT_S = 90.0
 
 STATUS_RE = re.compile(r"Status:\s*up to date\s*·\s*run\s*(\d+)")
 
-# Console/page messages that are not errors of ours (SwiftShader, deprecations inside viser).
+# Console/page messages that are not errors of ours:
+# - SwiftShader's notices;
+# - viser draws a new chart once at width 0 before measuring its box: plotly then computes a
+#   NaN axis line for a stacked subplot (seen: "M59.5,NaNVNaN" on the voltage axis of the step
+#   response) and Chromium refuses that path. The next draw, at the real size, is clean, and
+#   `wait_ready` waits for it.
 BENIGN_MESSAGES = (
     re.compile(r"Software WebGL", re.I),
     re.compile(r"GL Driver Message"),
     re.compile(r"GPU stall due to ReadPixels"),
+    re.compile(r'<path> attribute d: Expected number, "M-?[\d.]+,NaNVNaN"'),
 )
 
 _INSTRUMENT_JS = r"""
@@ -84,16 +90,21 @@ _STATE_JS = r"""
   const run = m ? parseInt(m[1], 10) : null;
   const A = window.__armlab || {calls: 0, done: 0};
   const plots = Array.from(document.querySelectorAll(".js-plotly-plot"));
-  const tree = window.__viserSceneTree ? Object.keys(window.__viserSceneTree.getState()) : [];
+  // Labels are HTML overlays that re-mount as their text changes: only 3D nodes must be mounted.
+  const tree = window.__viserSceneTree ? window.__viserSceneTree.getState() : {};
   const refs = (window.__viserMutable && window.__viserMutable.nodeRefFromName) || {};
-  const unmounted = tree.filter((n) => n !== "" && !refs[n]);
+  const unmounted = Object.keys(tree).filter((n) => n !== "" && !refs[n]
+    && !/Label/.test(((tree[n] || {}).message || {}).type || ""));
   const s = {
     connecting: text.includes("Connecting..."),
     computing: text.includes("Status: computing"),
     run,
     plotsPending: A.calls - A.done,
     plots: plots.length,
-    plotsUndrawn: plots.filter((gd) => !gd._fullLayout || !gd.__armlabRenders).length,
+    // viser first draws a chart at width 0 (before its box is measured), then at its size;
+    // a chart in a hidden tab keeps width 0 until its tab is shown
+    plotsUndrawn: plots.filter((gd) => !gd._fullLayout || !gd.__armlabRenders
+      || (gd.getClientRects().length > 0 && !(gd.layout && gd.layout.width > 0))).length,
     sinceLastPlot: A.lastDone ? performance.now() - A.lastDone : null,
     unmounted,
     status: (text.match(/Status:[^\n]*/) || [null])[0],
@@ -146,12 +157,17 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+def serve_argv(port: int | None = None) -> list[str]:
+    """`python -m app.cli serve` on 127.0.0.1 and a free port (or `port`)."""
+    return [sys.executable, "-m", "app.cli", "serve", "--host", "127.0.0.1", "--port", str(port or free_port())]
+
+
 class ServeProcess:
     """A server command (by default `python -m app.cli serve` on a free port) in a subprocess.
     Blocks until it prints its URL; keeps its output for failure messages."""
 
     def __init__(self, argv: list[str] | None = None, timeout: float = 60.0, cwd: str | None = None):
-        self.argv = argv or [sys.executable, "-m", "app.cli", "serve", "--host", "127.0.0.1", "--port", str(free_port())]
+        self.argv = argv or serve_argv()
         self.proc = subprocess.Popen(self.argv, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                      text=True, bufsize=1, env={**os.environ, "PYTHONUNBUFFERED": "1"})
         self.lines: list[str] = []
@@ -276,6 +292,49 @@ def scene_nodes(page) -> list[str]:
     return page.evaluate("() => window.__viserSceneTree ? Object.keys(window.__viserSceneTree.getState()) : []")
 
 
+_MESHES_ON_SCREEN_JS = r"""
+(prefix) => {
+  const m = window.__viserMutable;
+  if (!m || !m.camera || !m.canvas) return null;
+  const cam = m.camera, rect = m.canvas.getBoundingClientRect();
+  cam.updateMatrixWorld();
+  const V = cam.position.constructor;
+  const shown = (o) => { for (let e = o; e; e = e.parent) if (!e.visible) return false; return true; };
+  let meshes = 0, front = 0, x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+  for (const [name, obj] of Object.entries(m.nodeRefFromName)) {
+    if (!obj || !name.startsWith(prefix)) continue;
+    obj.updateWorldMatrix(true, true);
+    obj.traverse((c) => {
+      if (!c.isMesh || !c.geometry || !shown(c)) return;
+      if (!c.geometry.boundingBox) c.geometry.computeBoundingBox();
+      const b = c.geometry.boundingBox;
+      meshes++;
+      for (const x of [b.min.x, b.max.x]) for (const y of [b.min.y, b.max.y]) for (const z of [b.min.z, b.max.z]) {
+        const v = new V(x, y, z).applyMatrix4(c.matrixWorld).project(cam);
+        if (v.z < -1 || v.z > 1) continue;
+        front++;
+        const sx = rect.left + (v.x + 1) / 2 * rect.width, sy = rect.top + (1 - v.y) / 2 * rect.height;
+        x0 = Math.min(x0, sx); x1 = Math.max(x1, sx); y0 = Math.min(y0, sy); y1 = Math.max(y1, sy);
+      }
+    });
+  }
+  const canvas = {x: rect.left, y: rect.top, width: rect.width, height: rect.height};
+  if (!front) return {meshes, canvas, box: null, visible: null};
+  const box = {x: x0, y: y0, width: x1 - x0, height: y1 - y0};
+  const cx0 = Math.max(x0, rect.left), cy0 = Math.max(y0, rect.top);
+  const cx1 = Math.min(x1, rect.right), cy1 = Math.min(y1, rect.bottom);
+  const visible = cx1 > cx0 && cy1 > cy0 ? {x: cx0, y: cy0, width: cx1 - cx0, height: cy1 - cy0} : null;
+  return {meshes, canvas, box, visible};
+}
+"""
+
+
+def meshes_on_screen(page, prefix: str) -> dict | None:
+    """Where the visible meshes of the scene nodes named `prefix…` land on the page: {meshes,
+    canvas, box (their projected bounding box, page pixels), visible (box ∩ canvas, or None)}."""
+    return page.evaluate(_MESHES_ON_SCREEN_JS, prefix)
+
+
 def slider(page, label: str):
     """The thumb (role=slider) of the slider whose label text is `label` (or starts with it)."""
     sid = page.evaluate(_SLIDER_ID_JS, label)
@@ -290,11 +349,16 @@ def slider_labels(page) -> list[str]:
         .map((l) => l.textContent.replace(/\s+/g, " ").trim())""")
 
 
-def dismiss_notifications(page) -> None:
-    """Close viser's toasts (e.g. "Software WebGL rendering detected") so they hide nothing."""
-    page.evaluate(r"""() => document.querySelectorAll(".mantine-Notification-closeButton, .mantine-Notifications-root button")
-        .forEach((b) => b.click())""")
-    page.wait_for_function("() => !document.querySelector('.mantine-Notification-root')", timeout=5000)
+def dismiss_notifications(page, timeout: float = 5.0) -> list[str]:
+    """Close viser's toasts (e.g. "Software WebGL rendering detected") so that they hide nothing
+    on a screenshot; returns the texts of the toasts that were open."""
+    texts = page.evaluate(r"""() => Array.from(document.querySelectorAll(".mantine-Notification-root")).map((n) => {
+        const t = n.innerText.replace(/\s+/g, " ").trim();
+        n.querySelectorAll(".mantine-Notification-closeButton").forEach((b) => b.click());
+        return t; })""")
+    if texts:
+        page.wait_for_function("() => !document.querySelector('.mantine-Notification-root')", timeout=timeout * 1000)
+    return texts
 
 
 def gui_panel_box(page) -> dict | None:

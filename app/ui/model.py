@@ -7,6 +7,7 @@ Motor side throughout (θ = θ_m = q/r), the course's convention: angles of the 
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass
@@ -14,6 +15,7 @@ from functools import cached_property
 
 import control as ct
 import numpy as np
+import scipy.linalg
 
 from app import experiments
 from app.analysis import linear
@@ -24,12 +26,15 @@ from app.physics.robot import Robot, load_robot
 from app.physics.simulator import SimResult
 
 PREDICTION_POINTS = 501      # samples of the linear step response drawn over the simulation
-LOCUS_POINTS = 120           # gains per root locus (plus the special ones python-control adds)
+LOCUS_POINTS = 80            # gains per root locus (plus the special ones python-control adds)
 
 
 @functools.lru_cache(maxsize=64)
 def _geared(robot_name: str, joint: int, r: float) -> Robot:
     return experiments.with_gear(load_robot(robot_name), joint, r)
+
+
+_FIELDS = {f.name for f in dataclasses.fields(JointStep)}
 
 
 def experiment(lesson: Lesson, values: dict[str, float]) -> JointStep:
@@ -39,7 +44,7 @@ def experiment(lesson: Lesson, values: dict[str, float]) -> JointStep:
     params = dict(sc.fixed)
     params.update(values)
     for name, value in params.items():
-        if name not in JOINT_STEP_PARAMS:
+        if name not in JOINT_STEP_PARAMS or (name != "r" and name not in _FIELDS):
             raise ParamError(f"unknown parameter {name!r}")
         JOINT_STEP_PARAMS[name].check(float(value))
     k = sc.joint - 1
@@ -98,16 +103,10 @@ class Analysis:
     def actuator(self):
         return self.exp.robot.actuators[self.exp.joint]
 
-    @cached_property
-    def locus_kp(self) -> linear.RootLocus:
-        return linear.root_locus(self.loop, "Kp", points=LOCUS_POINTS)
-
-    @cached_property
-    def locus_kd(self) -> linear.RootLocus:
-        return linear.root_locus(self.loop, "Kd", points=LOCUS_POINTS)
-
     def locus(self, gain: str) -> linear.RootLocus:
-        return {"Kp": lambda: self.locus_kp, "Kd": lambda: self.locus_kd}[gain]()
+        """The root locus against `gain`, the other gains as set. It does not depend on the
+        value of `gain` itself, so dragging that slider reuses it (only the poles move)."""
+        return _locus(dataclasses.replace(self.loop, **{gain: 0.0}), gain)
 
     @cached_property
     def bode(self) -> linear.BodeData | None:
@@ -116,6 +115,52 @@ class Analysis:
             return linear.bode_data(self.loop)
         except ValueError:
             return None
+
+
+@functools.lru_cache(maxsize=256)
+def _locus(loop: linear.JointLoop, gain: str) -> linear.RootLocus:
+    return linear.root_locus(loop, gain, points=LOCUS_POINTS)
+
+
+def step_response(F, t: np.ndarray) -> np.ndarray:
+    """Unit step response of the transfer function F at the uniform times t (t[0] = 0): exact
+    for a constant input (the state-space model sampled with one matrix exponential, powers by
+    doubling), a hundred times cheaper than ct.step_response, with which the tests compare it."""
+    num, den = np.atleast_1d(F.num[0][0]).astype(float), np.atleast_1d(F.den[0][0]).astype(float)
+    num, den = num / den[0], den / den[0]
+    n = den.size - 1
+    if n == 0:
+        return np.full(t.size, num[-1])
+    num = np.concatenate([np.zeros(den.size - num.size), num])
+    d = num[0]                                     # direct feedthrough
+    c = (num[1:] - d * den[1:])[::-1]              # controllable canonical form, x' = A x + b u
+    A = np.zeros((n, n))
+    A[:-1, 1:] = np.eye(n - 1)
+    A[-1, :] = -den[1:][::-1]
+    h = float(t[1] - t[0]) if t.size > 1 else 0.0
+    M = np.zeros((n + 1, n + 1))                   # z = [x, u], u = 1: z_{k+1} = E z_k
+    M[:n, :n], M[n - 1, n] = A * h, h
+    E = scipy.linalg.expm(M)
+    Z = np.empty((t.size, n + 1))
+    Z[0] = 0.0
+    Z[0, n] = 1.0
+    P, k = E, 1
+    while k < t.size:                              # z_{j+k} = E^k z_j, k doubling
+        m = min(k, t.size - k)
+        Z[k:k + m] = Z[:m] @ P.T
+        P, k = P @ P, k + m
+    return Z[:, :n] @ c + d
+
+
+def _predicted_metrics(loop: linear.JointLoop, step: float, t: np.ndarray) -> linear.StepMetrics:
+    """linear.step_metrics on the times t, with the fast step response above."""
+    F = linear.closed_loop_reference(loop)
+    y = step * step_response(F, t)
+    final = step * float(np.real(ct.dcgain(F)))
+    info = ct.step_info(y, timepts=t, final_output=final)
+    inf = lambda x: float(x) if math.isfinite(x) else math.inf  # noqa: E731
+    return linear.StepMetrics(final, float(info["Overshoot"]), inf(info["SettlingTime"]), inf(info["RiseTime"]),
+                              float(info["Peak"]), float(info["PeakTime"]), True, t, y)
 
 
 def _metrics_horizon(poles: np.ndarray, duration: float) -> np.ndarray:
@@ -133,14 +178,13 @@ def analyse(exp: JointStep) -> Analysis:
     q0 = exp.robot.q_home()
     q1 = q0.copy()
     q1[k] += exp.robot.actuators[k].r * exp.step
-    d0 = float(exp.robot.gravity(q1)[k])
+    d0 = float(exp.robot.gravity(q1)[k]) + exp.d_ext     # the load where the motion ends
     stable = linear.is_stable(loop)
     poles = linear.closed_loop_poles(loop)
-    eps = linear.eps_pos(loop, d0)
+    eps = linear.eps_pos(loop, 0.0 if exp.gravity_ff else d0)   # as experiments.run_joint_step
     t = np.linspace(0.0, exp.duration, PREDICTION_POINTS)
-    y = np.asarray(ct.step_response(linear.closed_loop_reference(loop), T=t).outputs, dtype=float)
-    theta = exp.step * y - (eps or 0.0)
-    metrics = linear.step_metrics(loop, exp.step, T=_metrics_horizon(poles, exp.duration)) if stable else \
+    theta = exp.step * step_response(linear.closed_loop_reference(loop), t) - (eps or 0.0)
+    metrics = _predicted_metrics(loop, exp.step, _metrics_horizon(poles, exp.duration)) if stable else \
         linear.StepMetrics(None, None, None, None, None, None, False, t, theta)
     return Analysis(exp, tuple(loops), d0, q0, stable, poles, linear.zeta_wn(loop), eps, t, theta,
                     metrics, j_eff_range(exp.robot, k))
@@ -165,15 +209,27 @@ class Simulation:
         return self.result.q
 
 
-def simulate(a: Analysis) -> Simulation:
-    """Tens of milliseconds to a few tenths of a second (the arm settles before the step)."""
+def run_simulation(exp: JointStep) -> tuple[SimResult, float, dict]:
+    """The nonlinear robot with its motors: (result, q just before the step, metrics). Tens of
+    milliseconds to a few tenths of a second (the arm first settles under its loops). A plain
+    function of a picklable experiment, so that it can run in another process (app.ui.simpool)."""
+    exp, loops = experiments.resolve(exp)
+    res, q_before = experiments.simulate(exp, loops)
+    return res, q_before, experiments.metrics(exp, res, q_before)
+
+
+def simulation(a: Analysis, res: SimResult, q_before: float, metrics: dict) -> Simulation:
+    """The stepped joint's signals of a run of a.exp, as the page draws them."""
     exp = a.exp
-    res, q_before = experiments.simulate(exp, list(a.loops))
-    m = experiments.metrics(exp, res, q_before)
     k, r = exp.joint, exp.robot.actuators[exp.joint].r
     ref0 = a.q0[k] / r
-    return Simulation(res, q_before, m, res.t, res.q[:, k] / r - ref0, res.q_ref[:, k] / r - ref0,
+    return Simulation(res, q_before, metrics, res.t, res.q[:, k] / r - ref0, res.q_ref[:, k] / r - ref0,
                       res.v[:, k])
+
+
+def simulate(a: Analysis) -> Simulation:
+    """Simulate the analysed experiment here, in this thread."""
+    return simulation(a, *run_simulation(a.exp))
 
 
 # --- the quantities an exercise can check (app.lessons.QUANTITIES names them) --------------
@@ -204,7 +260,14 @@ def quantity(name: str, a: Analysis, s: Simulation | None) -> float | None:
     return QUANTITY_GETTERS[name](a, s)
 
 
-def given_met(lesson: Lesson, given: tuple[tuple[str, float], ...], values: dict[str, float]) -> list[str]:
+def values_of(a: Analysis) -> dict[str, float]:
+    """The slider-nameable values the analysis ran with (resolved: every default filled)."""
+    out = {name: getattr(a.exp, name) for name in JOINT_STEP_PARAMS if name in _FIELDS}
+    out["r"] = a.actuator.r
+    return {k: float(v) for k, v in out.items() if v is not None}
+
+
+def given_unmet(lesson: Lesson, given: tuple[tuple[str, float], ...], values: dict[str, float]) -> list[str]:
     """Names of the exercise's held values that the sliders do not hold (within half a step)."""
     return [name for name, v in given
             if abs(values.get(name, math.nan) - v) > 0.5 * lesson.slider(name).step + 1e-12 or

@@ -1,7 +1,8 @@
-"""Fixtures for the browser tests: one `armlab serve` per test session (a subprocess on a free
-port), one headless Chromium, and pages that fail their test on any page error.
+"""Fixtures for the browser tests: one lab server per test session (in this process, on a free
+port, so that tests can also read the sessions on the server), one headless Chromium, and pages
+that fail their test on any page error or any error a session reported.
 
-Screenshots go to $ARMLAB_SCREENSHOTS or tests/e2e/screenshots/ (printed at the end).
+Screenshots go to $ARMLAB_SCREENSHOTS, else tests/e2e/screenshots/ (printed at the end).
 """
 from __future__ import annotations
 
@@ -12,14 +13,13 @@ import pytest
 
 from app.ui import browser as B
 
-ROOT = Path(__file__).resolve().parents[2]
 SCREENSHOTS = Path(os.environ.get("ARMLAB_SCREENSHOTS", Path(__file__).parent / "screenshots"))
+_HERE = Path(__file__).parent
 
 
 def pytest_collection_modifyitems(config, items):
-    here = Path(__file__).parent
     for item in items:
-        if here in Path(str(item.fspath)).parents:
+        if _HERE in Path(str(item.fspath)).parents:
             item.add_marker(pytest.mark.e2e)
 
 
@@ -36,10 +36,12 @@ def chromium():
 
 
 @pytest.fixture(scope="session")
-def server(chromium):
-    srv = B.ServeProcess(cwd=str(ROOT))
-    yield srv
-    srv.stop()
+def lab(chromium):
+    from app.ui.server import LabServer
+
+    running = LabServer().start(host="127.0.0.1", port=B.free_port())
+    yield running
+    running.stop()
 
 
 @pytest.fixture(scope="session")
@@ -49,23 +51,25 @@ def screenshot_dir():
 
 
 @pytest.fixture
-def open_page(chromium, server):
-    """open_page(path="/") → a ready-to-wait page in a fresh context (a new student). Each page
-    fails the test on page errors or console errors (the software-WebGL notice excepted)."""
+def open_page(chromium, lab):
+    """open_page() → a page of the lab in a fresh browser context (a new student). The test
+    fails on page errors, console errors (the software-WebGL notice excepted) and on errors
+    the sessions reported (red notifications)."""
     pages = []
 
     def _open(path: str = "/"):
         page = B.new_page(chromium)
         pages.append(page)
-        page.goto(server.url + path)
+        page.goto(lab.url + path)
         return page
 
     yield _open
     errors = [e for p in pages for e in p.armlab_errors.errors]
+    errors += [f"session {cid}: {s.errors} error(s) reported" for cid, s in list(lab.sessions.items()) if s.errors]
     for p in pages:
         p.context.close()
     if errors:
-        pytest.fail("errors in the page:\n" + "\n".join(errors) + f"\n--- server log ---\n{server.log()}")
+        pytest.fail("errors in the page:\n" + "\n".join(errors))
 
 
 def wait_ready(page, run: int | None = None, timeout: float = B.READY_TIMEOUT_S) -> int:

@@ -1,0 +1,166 @@
+"""The class server: one viser server, one Session per connected browser.
+
+    lab = LabServer().start(lesson_id=None, host="127.0.0.1", port=8080)
+    lab.port, lab.url, lab.sessions   # {client_id: Session}
+    lab.stop()
+
+Binds 127.0.0.1 unless told otherwise (viser's default, 0.0.0.0, would serve every network
+the machine is on, without a login). The port is checked before viser starts, because viser
+silently moves to the next free port: a busy port is a PortInUse error naming it.
+"""
+from __future__ import annotations
+
+import errno
+import socket
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from app import LESSONS_DIR
+from app.lessons import Lesson, LessonError, load_lessons
+
+
+class PortInUse(OSError):
+    """The requested port is taken (by another server, or another armlab)."""
+
+
+def check_port_free(host: str, port: int) -> None:
+    """Raise PortInUse if nothing could listen on (host, port) right now. Port 0 is always
+    free (the system picks one)."""
+    if port == 0:
+        return
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    with socket.socket(family, socket.SOCK_STREAM) as s:
+        # as asyncio's server does: a port in TIME_WAIT is free, one with a listener is not
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            s.bind((host, port))
+        except OSError as exc:
+            if exc.errno in (errno.EADDRINUSE, errno.EACCES):
+                why = "is already in use" if exc.errno == errno.EADDRINUSE else "is not allowed"
+                raise PortInUse(exc.errno, f"port {port} on {host} {why}: stop the other server or "
+                                           f"choose another port with --port") from None
+            raise
+
+
+@dataclass
+class RunningLab:
+    """A started lab. sessions: the live sessions by viser client id."""
+
+    server: object
+    host: str
+    port: int
+    lessons: dict[str, Lesson]
+    default_lesson: str
+    sims: object = None                  # app.ui.simpool.SimPool or None
+    sessions: dict = field(default_factory=dict)
+
+    @property
+    def url(self) -> str:
+        host = "127.0.0.1" if self.host in ("0.0.0.0", "") else self.host
+        return f"http://{host}:{self.port}"
+
+    def stop(self) -> None:
+        for s in list(self.sessions.values()):
+            s.close()
+        self.sessions.clear()
+        self.server.stop()
+        if self.sims is not None:
+            self.sims.close()
+
+    def wait(self) -> None:
+        """Serve until Ctrl+C."""
+        try:
+            while True:
+                time.sleep(3600)
+        except KeyboardInterrupt:
+            pass
+        finally:
+            self.stop()
+
+
+class LabServer:
+    """Loads and checks every lesson at construction (a malformed file raises LessonError)."""
+
+    def __init__(self, lessons_dir: Path = LESSONS_DIR, sim_processes: int | None = None):
+        """sim_processes: worker processes for the simulations (None: one per core but one;
+        0: simulate in the sessions' own threads)."""
+        from app.ui.simpool import default_processes
+
+        self.lessons_dir = Path(lessons_dir)
+        self.lessons = load_lessons(self.lessons_dir)
+        self.sim_processes = default_processes() if sim_processes is None else sim_processes
+
+    def warm_up(self) -> None:
+        """Compute each lesson once at its initial values, so that the first student does not pay
+        for first-use costs (robot sampling, plotly's JSON encoder, python-control)."""
+        from app.ui import figures, model
+
+        for lesson in self.lessons.values():
+            a = model.analyse(model.experiment(lesson, lesson.initial_values()))
+            figures.to_json(figures.step_response_spec(a, model.simulate(a)))
+            for gain in ("Kp", "Kd"):
+                figures.to_json(figures.root_locus_spec(a, gain))
+            figures.to_json(figures.bode_spec(a))
+            figures.placeholder("").to_json()      # plotly's own encoder, for the first page
+
+    def start(self, lesson_id: str | None = None, host: str = "127.0.0.1", port: int = 8080,
+              warm_up: bool = True) -> RunningLab:
+        import viser
+
+        from app.ui.session import Session
+
+        if lesson_id is None:
+            lesson_id = next(iter(self.lessons))
+        if lesson_id not in self.lessons:
+            raise LessonError(f"no lesson {lesson_id!r}; lessons: {', '.join(self.lessons)}")
+        check_port_free(host, port)
+        sims = None
+        if self.sim_processes > 0:
+            from app.ui.simpool import SimPool
+
+            sims = SimPool(self.sim_processes, self.lessons_dir)
+            first = self.lessons[lesson_id]
+            warming = threading.Thread(target=sims.warm_up, args=(first.id, first.initial_values()), daemon=True)
+            warming.start()                    # the workers start while this process warms up
+        if warm_up:
+            self.warm_up()
+        if sims is not None:
+            warming.join()
+        try:
+            check_port_free(host, port)
+            server = viser.ViserServer(host=host, port=port, label="armlab", verbose=False)
+        except BaseException:
+            if sims is not None:
+                sims.close()
+            raise
+        bound = server.get_port()
+        if port != 0 and bound != port:      # taken between the check and the bind
+            server.stop()
+            if sims is not None:
+                sims.close()
+            raise PortInUse(errno.EADDRINUSE, f"port {port} on {host} is already in use")
+        lab = RunningLab(server, host, bound, self.lessons, lesson_id, sims=sims)
+        lock = threading.Lock()
+        gone: set[int] = set()
+
+        @server.on_client_connect
+        def _(client) -> None:
+            session = Session(client, self.lessons, lab.default_lesson, sims=sims)
+            with lock:
+                if client.client_id not in gone:
+                    lab.sessions[client.client_id] = session
+                    return
+            session.close()                    # it left while we were building its page
+
+        @server.on_client_disconnect
+        def _(client) -> None:
+            with lock:
+                session = lab.sessions.pop(client.client_id, None)
+                if session is None:
+                    gone.add(client.client_id)
+            if session is not None:
+                session.close()
+
+        return lab

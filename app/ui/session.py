@@ -1,0 +1,421 @@
+"""One browser = one Session: its sliders and values, its views, a worker thread and the arm's
+replay thread. Sessions share only immutable things (lessons, robots).
+
+Work flows one way. GUI callbacks (async, on viser's event loop, in arrival order) only read
+the sliders and post the newest values to the session's Inbox; the worker thread takes the
+newest job — stale values are dropped, never queued — runs the linear analysis, redraws the
+linear views, then simulates (unless newer values arrived meanwhile) and redraws the rest.
+Every callback is guarded: an exception becomes a red notification for this browser only.
+
+The status line is a contract with the browser tests: "Status: computing…" while working,
+"Status: up to date · run N" once every view of the N-th completed computation was sent.
+"""
+from __future__ import annotations
+
+import contextlib
+import inspect
+from collections import deque
+from concurrent import futures
+from concurrent.futures.process import BrokenProcessPool
+import logging
+import threading
+import time
+import traceback
+import warnings
+from typing import Any, Callable
+
+from app.lessons import Lesson, Slider
+from app.params import ParamError
+from app.ui import figures, model, scene
+from app.ui.views import PLOTS, VIEWS, View, ViewContext
+
+log = logging.getLogger("armlab.ui")
+# A student who leaves while their arm is being posed: the last frames go nowhere, as expected.
+warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection", category=UserWarning)
+
+LEFT_WIDTH = 360            # main panel (lesson picker, sliders, readout, exercises) [px]
+RIGHT_WIDTH = 500           # plot column: charts get ≥ 480 px of it [px]
+STORAGE_KEY = "armlab.lesson"
+STATUS_COMPUTING = "Status: computing…"
+
+
+def status_done(run: int) -> str:
+    return f"Status: up to date · run {run}"
+
+
+class Inbox:
+    """Latest-value-wins mailbox between the GUI callbacks and the worker: a lock, the newest
+    pending job of each kind, and an Event. A lesson change drops pending slider values."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._event = threading.Event()
+        self._lesson: str | None = None
+        self._values: tuple[str, dict[str, float]] | None = None
+        self._closed = False
+        self.dropped = 0                    # slider values replaced before the worker took them
+
+    def post_values(self, lesson_id: str, values: dict[str, float]) -> None:
+        with self._lock:
+            if self._values is not None:
+                self.dropped += 1
+            self._values = (lesson_id, dict(values))
+            self._event.set()
+
+    def post_lesson(self, lesson_id: str) -> None:
+        with self._lock:
+            self._lesson, self._values = lesson_id, None
+            self._event.set()
+
+    def pending(self) -> bool:
+        """True if newer work waits (the running computation is stale)."""
+        return self._event.is_set()
+
+    def take(self) -> tuple[str, Any] | None:
+        """Block until there is a job: ("lesson", id) first, else ("values", (id, values));
+        None once closed."""
+        while True:
+            self._event.wait()
+            with self._lock:
+                if self._closed:
+                    return None
+                if self._lesson is not None:
+                    job, self._lesson = ("lesson", self._lesson), None
+                elif self._values is not None:
+                    job, self._values = ("values", self._values), None
+                else:
+                    job = None
+                if self._lesson is None and self._values is None:
+                    self._event.clear()
+            if job is not None:
+                return job
+
+    def close(self) -> None:
+        with self._lock:
+            self._closed = True
+            self._event.set()
+
+
+class Session:
+    """The lab of one browser. Built on connect (on a viser pool thread), closed on disconnect."""
+
+    def __init__(self, client, lessons: dict[str, Lesson], default_lesson: str, sims=None):
+        self.client = client
+        self.sims = sims                              # app.ui.simpool.SimPool, or None: simulate here
+        self.lessons = lessons
+        self.lesson: Lesson | None = None
+        self.values: dict[str, float] = {}
+        self.run = 0                                  # computations completed and sent
+        self.shown_values: dict[str, float] = {}     # the values of the run on screen
+        self.stats: deque[dict[str, float]] = deque(maxlen=1000)   # per run: seconds per phase
+        self.errors = 0
+        self.inbox = Inbox()
+        self._views: list[View] = []
+        self._lesson_handles: list = []
+        self._sliders: dict[str, Any] = {}
+        self._j_eff_md = None
+        self._closed = False
+        self._build_chrome()
+        remembered = self._remembered()
+        self.inbox.post_lesson(remembered if remembered in lessons else default_lesson)
+        self.worker = threading.Thread(target=self._work, name=f"armlab-session-{client.client_id}",
+                                       daemon=True)
+        self.worker.start()
+
+    # --- guard: every callback goes through here ---------------------------------------------
+    def report(self, exc: BaseException) -> None:
+        """Tell this browser (only) that something failed; the session goes on."""
+        self.errors += 1
+        if not isinstance(exc, ParamError):
+            log.error("session %s: %s", self.client.client_id,
+                      "".join(traceback.format_exception(type(exc), exc, exc.__traceback__)))
+        try:
+            self.client.add_notification(title="Error", body=f"{exc}", color="red", auto_close_seconds=12.0)
+        except Exception:  # the client is gone: nothing to tell
+            pass
+
+    def guarded(self, fn: Callable) -> Callable:
+        """fn wrapped so that an exception is reported to this browser instead of escaping."""
+        if inspect.iscoroutinefunction(fn):
+            async def wrapper(*args, **kw):
+                try:
+                    return await fn(*args, **kw)
+                except Exception as exc:
+                    self.report(exc)
+        else:
+            def wrapper(*args, **kw):
+                try:
+                    return fn(*args, **kw)
+                except Exception as exc:
+                    self.report(exc)
+        wrapper.__name__ = getattr(fn, "__name__", "callback")
+        return wrapper
+
+    # --- the parts that stay while lessons change --------------------------------------------
+    def _build_chrome(self) -> None:
+        gui = self.client.gui
+        gui.configure_theme(dark_mode=False, show_logo=False, show_share_button=False,
+                            brand_color=(31, 95, 191))
+        gui.main_panel.dock_left()
+        gui.main_panel.set_width(LEFT_WIDTH)
+        labels = [le.label for le in self.lessons.values()]
+        self._id_of_label = {le.label: le.id for le in self.lessons.values()}
+        self.picker = gui.add_dropdown("Lesson", options=labels, initial_value=labels[0])
+        self.nav = gui.add_button_group("", options=("◀ Previous", "Next ▶"))
+        self.status = gui.add_markdown(STATUS_COMPUTING)
+        self.progress = gui.add_progress_bar(0.0, animated=True)
+
+        @self.picker.on_update
+        @self.guarded
+        async def _(event) -> None:
+            lesson_id = self._id_of_label.get(self.picker.value)
+            if lesson_id is not None and (self.lesson is None or lesson_id != self.lesson.id):
+                self.inbox.post_lesson(lesson_id)
+
+        @self.nav.on_click
+        @self.guarded
+        async def _(event) -> None:
+            self.go(-1 if self.nav.value.startswith("◀") else +1)
+
+    def go(self, step: int) -> None:
+        """Previous (−1) / next (+1) lesson in the course's order."""
+        ids = list(self.lessons)
+        i = ids.index(self.lesson.id) if self.lesson else 0
+        j = i + step
+        if not 0 <= j < len(ids):
+            self.client.add_notification(title="Lessons", body="This is the " +
+                                         ("first" if j < 0 else "last") + " lesson.",
+                                         auto_close_seconds=4.0)
+            return
+        self.inbox.post_lesson(ids[j])
+
+    def _remembered(self) -> str | None:
+        """The last lesson this browser opened (its localStorage), if it answers in time."""
+        try:
+            return self.client.local_storage.get_item(STORAGE_KEY, timeout=1.5)
+        except Exception:
+            return None
+
+    def _set_status(self, text: str, progress: float | None = None) -> None:
+        if self.status.content != text:
+            self.status.content = text
+        if progress is not None and self.progress.value != progress:
+            self.progress.value = progress
+            self.progress.animated = progress < 100.0
+
+    # --- the worker ----------------------------------------------------------------------------
+    def _work(self) -> None:
+        while True:
+            job = self.inbox.take()
+            if job is None or self._closed:
+                return
+            kind, payload = job
+            try:
+                if kind == "lesson":
+                    self._open(payload)
+                else:
+                    self.compute(*payload)
+            except Exception as exc:
+                self.report(exc)
+                with contextlib.suppress(Exception):
+                    self._set_status(f"Status: error · run {self.run}", 100.0)
+
+    def compute(self, lesson_id: str, values: dict[str, float]) -> bool:
+        """Analyse, draw, simulate, draw; False when newer values made this one stale. With a
+        simulation pool, the simulation runs in another process while the linear views draw."""
+        if self.lesson is None or lesson_id != self.lesson.id:
+            return False                                  # values of a lesson left meanwhile
+        t0 = time.perf_counter()
+        self._set_status(STATUS_COMPUTING, 10.0)
+        job = self.sims.submit(lesson_id, values) if self.sims is not None else None
+        try:
+            a = model.analyse(model.experiment(self.lesson, values))
+            for view in self._views:
+                view.linear(a)
+            self._show_j_eff(a)
+            t1 = time.perf_counter()
+            if self.inbox.pending():
+                return False
+            self._set_status(STATUS_COMPUTING, 50.0)
+            s = self._simulation(a, job)
+            if s is None:
+                return False
+        finally:
+            if job is not None:
+                job.cancel()                              # a no-op once it ran
+        t2 = time.perf_counter()
+        for view in self._views:
+            view.simulated(a, s)
+        self.run += 1
+        self.shown_values = dict(values)
+        self._set_status(status_done(self.run), 100.0)
+        self.client.flush()
+        t3 = time.perf_counter()
+        self.stats.append({"linear": t1 - t0, "simulate": t2 - t1, "draw": t3 - t2, "total": t3 - t0})
+        return True
+
+    def _simulation(self, a, job) -> model.Simulation | None:
+        """The simulation of a (from the pool's job, else run here); None if newer values came."""
+        if job is None:
+            s = model.simulate(a)
+            return None if self.inbox.pending() else s
+        while True:
+            done, _ = futures.wait([job], timeout=0.01)
+            if done:
+                break
+            if self.inbox.pending() or self._closed:
+                return None
+        try:
+            res = job.result()
+        except BrokenProcessPool:                          # a worker died: do it here
+            log.warning("simulation worker died; simulating in the page's process")
+            return model.simulate(a)
+        return None if self.inbox.pending() else model.simulation(a, *res)
+
+    def _show_j_eff(self, a) -> None:
+        if self._j_eff_md is not None:
+            sl = self.lesson.slider("J_eff")
+            text = figures.j_eff_note(a, sl.scale, sl.unit)
+            if self._j_eff_md.content != text:
+                self._j_eff_md.content = text
+
+    # --- lessons -------------------------------------------------------------------------------
+    def _open(self, lesson_id: str) -> None:
+        """Replace the page's lesson (ids come from the picker: looked up, never used as paths)."""
+        lesson = self.lessons.get(lesson_id)
+        if lesson is None:
+            raise ParamError(f"no lesson {lesson_id!r}")
+        self._teardown_lesson()
+        self.lesson = lesson
+        self.values = lesson.initial_values()
+        self.picker.value = lesson.label
+        with contextlib.suppress(Exception):
+            self.client.local_storage.set_item(STORAGE_KEY, lesson.id)
+        self._build_lesson(lesson)
+        self.compute(lesson.id, self.values)
+
+    def _build_lesson(self, lesson: Lesson) -> None:
+        gui = self.client.gui
+        container = gui.add_folder(None)
+        self._lesson_handles.append(container)
+        groups: dict[str, Any] = {}
+        with container:
+            for spec in lesson.sliders:
+                if spec.group not in groups:
+                    groups[spec.group] = gui.add_folder(spec.group)
+                with groups[spec.group]:
+                    self._add_slider(spec)
+                    if spec.name == "J_eff":
+                        self._j_eff_md = gui.add_markdown("")
+        plots = [v for v in lesson.views if v in PLOTS]
+        top = gui.add_panel()
+        top.dock_right()
+        top.set_width(RIGHT_WIDTH)
+        bottom = gui.add_panel()
+        bottom.dock_below(top)
+        self._lesson_handles += [top, bottom]
+        with bottom.add_tab("Lesson"):
+            gui.add_markdown(f"### {lesson.title}\n\n*Course chapter {lesson.chapter}*\n\n{lesson.body}")
+        panel_of = {name: (top if i == 0 else bottom) for i, name in enumerate(plots)}
+        placed: set[str] = set()
+
+        @contextlib.contextmanager
+        def plot_tab(title: str):
+            """The next plot view's tab: the first plot alone on top, the others below."""
+            name = next(n for n in plots if n not in placed)
+            placed.add(name)
+            with panel_of[name].add_tab(title):
+                yield
+
+        @contextlib.contextmanager
+        def controls():
+            with container:
+                yield
+
+        ctx = ViewContext(self.client, lesson, controls, plot_tab, on_camera=self._frame_camera)
+        # plots in the lesson's order (the first one alone on top), then the rest
+        for name in plots + [v for v in lesson.views if v not in PLOTS]:
+            self._views.append(VIEWS[name](ctx))
+
+    def _add_slider(self, spec: Slider) -> None:
+        shown = lambda v: round(v / spec.scale, 12)  # noqa: E731
+        handle = self.client.gui.add_slider(spec.label, min=shown(spec.min), max=shown(spec.max),
+                                            step=shown(spec.step), initial_value=shown(spec.initial),
+                                            hint=f"{spec.symbol}: {spec.min:g} … {spec.max:g}")
+        self._sliders[spec.name] = handle
+        lesson_id = self.lesson.id
+
+        @handle.on_update
+        @self.guarded
+        async def _(event) -> None:
+            self.on_slider(lesson_id, spec, handle)
+
+    def on_slider(self, lesson_id: str, spec: Slider, handle) -> None:
+        """A slider moved (or a number was typed): clamp, remember, post the newest values."""
+        if self.lesson is None or lesson_id != self.lesson.id:
+            return
+        si = float(handle.value) * spec.scale
+        value = spec.clamp(si)
+        if abs(value - si) > 1e-12 * max(1.0, abs(si)):
+            handle.value = round(value / spec.scale, 12)
+            self.client.add_notification(
+                title="Value clamped", color="yellow", auto_close_seconds=6.0,
+                body=f"{spec.symbol} = {si / spec.scale:g} is outside {spec.min / spec.scale:g} … "
+                     f"{spec.max / spec.scale:g} {spec.unit}: set to {value / spec.scale:g}.")
+        if self.values.get(spec.name) == value:
+            return
+        self.values[spec.name] = value
+        self.inbox.post_values(lesson_id, self.values)
+
+    def _frame_camera(self, arm: scene.ArmScene) -> None:
+        cam = self.client.camera
+        try:
+            w, h, fov = cam.image_width, cam.image_height, cam.fov
+        except AssertionError:            # no camera message yet
+            w, h, fov = 1280, 800, 0.87
+        log.debug("camera %s x %s, fov %s", w, h, fov)
+        if fov > 3.2:                      # degrees, whatever the client sent
+            fov = fov * 3.141592653589793 / 180
+        if w > LEFT_WIDTH + RIGHT_WIDTH + 200:   # the size before the panels docked
+            w -= LEFT_WIDTH + RIGHT_WIDTH
+        centre, radius = arm.extent()
+        scene.frame_camera(cam, centre, radius, fov, max(0.3, w / max(h, 1)))
+
+    def _teardown_lesson(self) -> None:
+        for view in self._views:
+            with contextlib.suppress(Exception):
+                view.close()
+            with contextlib.suppress(Exception):
+                view.remove()
+        for h in reversed(self._lesson_handles):
+            with contextlib.suppress(Exception):
+                h.remove()
+        self._views, self._lesson_handles, self._sliders, self._j_eff_md = [], [], {}, None
+
+    # --- end -------------------------------------------------------------------------------------
+    def slider(self, name: str):
+        """The slider handle of parameter `name` in the current lesson (tests drive it)."""
+        return self._sliders[name]
+
+    @property
+    def views(self) -> list[View]:
+        return list(self._views)
+
+    def threads(self) -> list[threading.Thread]:
+        out = [self.worker]
+        out += [v.replay.thread for v in self._views if hasattr(v, "replay")]
+        return out
+
+    def close(self, timeout: float = 3.0) -> None:
+        """The browser left: stop the threads, drop every handle (the client's elements died with
+        its connection, so nothing is sent)."""
+        self._closed = True
+        threads = self.threads()
+        self.inbox.close()
+        for view in self._views:
+            with contextlib.suppress(Exception):
+                view.close()
+        for t in threads:
+            if t is not threading.current_thread():
+                t.join(timeout)
+        self._views, self._lesson_handles, self._sliders = [], [], {}

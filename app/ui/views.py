@@ -1,0 +1,190 @@
+"""The views a lesson can ask for (its `views:` list), by name: each builds its GUI or scene
+elements for one browser and redraws them from the page's data. No lesson-specific code here.
+
+A view is told twice per computation: `linear(a)` when the linear analysis is ready (at once),
+`simulated(a, s)` when the simulation is (a moment later). Plots are re-sent only when their
+JSON changed (plotly figures travel whole).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, ContextManager
+
+from app.lessons import Lesson
+from app.ui import figures, scene
+from app.ui.model import Analysis, Simulation, values_of
+
+PLOT_ASPECT = 0.66          # height / width of a chart (viser: height = width × aspect)
+
+
+@dataclass
+class ViewContext:
+    """What a view may use: the browser (client), the lesson, the main panel's container for
+    controls (`controls()` enters it), a tab in the plot area (`plot_tab(title)`)."""
+
+    client: object
+    lesson: Lesson
+    controls: Callable[[], ContextManager]
+    plot_tab: Callable[[str], ContextManager]
+    on_camera: Callable[[scene.ArmScene], None] = lambda arm: None
+
+
+class View:
+    def linear(self, a: Analysis) -> None:
+        """The linear analysis of new slider values is ready."""
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        """The simulation of the same values is ready."""
+
+    def close(self) -> None:
+        """Stop what runs (threads); the client is gone or the lesson changes."""
+
+    def remove(self) -> None:
+        """Remove the elements from the page (lesson change)."""
+
+
+class PlotView(View):
+    title = ""
+    CONFIG = {"displaylogo": False, "responsive": False}
+
+    def __init__(self, ctx: ViewContext):
+        self.client = ctx.client
+        with ctx.plot_tab(self.title):
+            self.handle = ctx.client.gui.add_plotly(figures.placeholder(self.title), aspect=PLOT_ASPECT,
+                                                    config=self.CONFIG)
+        self._json = None
+        self.sends = 0                       # figures actually sent (for tests / the benchmark)
+
+    def show(self, spec: dict) -> bool:
+        """Send the figure `spec` (figures.*_spec) unless the page already shows it. The JSON
+        is written here, once (viser's figure setter would re-encode a plotly Figure twice)."""
+        text = figures.to_json({**spec, "config": self.CONFIG})
+        if text == self._json:
+            return False
+        self._json = text
+        self.handle._plotly_json_str = text  # what GuiPlotlyHandle.figure sets, minus re-encoding
+        self.sends += 1
+        return True
+
+    def remove(self) -> None:
+        self.handle.remove()
+
+
+class StepResponseView(PlotView):
+    title = "Step response"
+
+    def __init__(self, ctx: ViewContext):
+        super().__init__(ctx)
+        self._last_sim: Simulation | None = None
+
+    def linear(self, a: Analysis) -> None:
+        self.show(figures.step_response_spec(a, self._last_sim, stale=True))
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        self._last_sim = s
+        self.show(figures.step_response_spec(a, s))
+
+
+class RootLocusView(PlotView):
+    def __init__(self, ctx: ViewContext, gain: str):
+        self.gain = gain
+        self.title = {"Kp": "Root locus · K_p", "Kd": "Root locus · K_d"}[gain]
+        super().__init__(ctx)
+
+    def linear(self, a: Analysis) -> None:
+        self.show(figures.root_locus_spec(a, self.gain))
+
+
+class BodeView(PlotView):
+    title = "Bode"
+
+    def linear(self, a: Analysis) -> None:
+        self.show(figures.bode_spec(a))
+
+
+class ArmView(View):
+    """The arm in 3D, replaying each new simulation in real time."""
+
+    def __init__(self, ctx: ViewContext):
+        from app.physics.robot import load_robot
+
+        robot = load_robot(ctx.lesson.robot)
+        self.joint = ctx.lesson.scenario.joint - 1
+        self.arm = scene.ArmScene(ctx.client.scene, robot, self.joint)
+        ctx.on_camera(self.arm)
+        self.replay = scene.Replay(self.arm, ctx.client.atomic,
+                                   name=f"armlab-replay-{getattr(ctx.client, 'client_id', '?')}")
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        t, theta = s.t, s.theta
+        label = lambda i: f"t = {t[i]:.2f} s · θ − θ*(0⁻) = {theta[i]:.3f} rad"  # noqa: E731
+        self.replay.play(t, s.q, label)
+
+    def close(self) -> None:
+        self.replay.stop()
+
+    def remove(self) -> None:
+        self.arm.remove()
+
+
+class ReadoutView(View):
+    """ζ, ω_n, overshoot, settling time and ε_pos: predicted (linear model) vs simulated."""
+
+    def __init__(self, ctx: ViewContext):
+        with ctx.controls():
+            self.folder = ctx.client.gui.add_folder("Readout: predicted vs simulated")
+            with self.folder:
+                self.md = ctx.client.gui.add_markdown("…")
+
+    def _set(self, text: str) -> None:
+        if self.md.content != text:
+            self.md.content = text
+
+    def linear(self, a: Analysis) -> None:
+        self._set(figures.readout(a, None))
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        self._set(figures.readout(a, s))
+
+    def remove(self) -> None:
+        self.folder.remove()
+
+
+class ExerciseView(View):
+    """The lesson's exercises, each checked against every new result."""
+
+    def __init__(self, ctx: ViewContext):
+        self.lesson = ctx.lesson
+        with ctx.controls():
+            self.folder = ctx.client.gui.add_folder("Exercises")
+            with self.folder:
+                self.mds = [ctx.client.gui.add_markdown("…") for _ in ctx.lesson.exercises]
+        self.passed: list[bool] = [False] * len(self.mds)
+
+    def _show(self, a: Analysis, s: Simulation | None) -> None:
+        results = figures.exercises(self.lesson, a, s, values_of(a))
+        for md, (text, _) in zip(self.mds, results):
+            if md.content != text:
+                md.content = text
+        self.passed = [ok for _, ok in results]
+
+    def linear(self, a: Analysis) -> None:
+        self._show(a, None)
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        self._show(a, s)
+
+    def remove(self) -> None:
+        self.folder.remove()
+
+
+VIEWS: dict[str, Callable[[ViewContext], View]] = {
+    "arm": ArmView,
+    "step_response": StepResponseView,
+    "root_locus_kp": lambda ctx: RootLocusView(ctx, "Kp"),
+    "root_locus_kd": lambda ctx: RootLocusView(ctx, "Kd"),
+    "bode": BodeView,
+    "readout": ReadoutView,
+    "exercise": ExerciseView,
+}
+PLOTS = ("step_response", "root_locus_kp", "root_locus_kd", "bode")   # views that go in the plot area

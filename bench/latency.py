@@ -1,0 +1,173 @@
+"""How long a student waits after moving a slider.
+
+    python bench/latency.py [--n 50] [--lesson ID] [--slider K_p] [--no-browser]
+
+Server side (in this process, a LabServer on a free port and a headless websocket client that
+speaks viser's protocol, app/ui/wsclient.py):
+- round trip: slider value sent → "Status: up to date · run N" received, i.e. every figure of
+  that computation sent (linear views, simulation, step response, readout, exercises);
+- inside the session: slider → linear figures sent (root loci, Bode, prediction, readout), the
+  simulation, the drawing of its results;
+- baseline, measured in the same run: the same computation called directly, without a server
+  (model.analyse + model.simulate + building every figure), so the ratio says what the server adds.
+
+In Chromium (bench/browser.py, when present): key press on the slider → last chart redrawn,
+and `armlab serve` started → page ready.
+
+Targets: p95 < 50 ms server side, < 150 ms end to end. Machines here are noisy: compare ratios
+and runs made back to back, not absolute times from different days.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import os
+import socket
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from app.ui import figures, model  # noqa: E402
+from app.ui.server import LabServer  # noqa: E402
+from app.ui.wsclient import LabClient  # noqa: E402
+
+
+def percentile(xs: list[float], p: float) -> float:
+    xs = sorted(xs)
+    k = (len(xs) - 1) * p / 100
+    f = int(k)
+    return xs[f] if f + 1 >= len(xs) else xs[f] + (xs[f + 1] - xs[f]) * (k - f)
+
+
+def show(name: str, seconds: list[float]) -> str:
+    ms = [1000 * s for s in seconds]
+    return (f"{name:<46} n={len(ms):<3} p50 {percentile(ms, 50):6.1f} ms   p95 {percentile(ms, 95):6.1f} ms"
+            f"   max {max(ms):6.1f} ms")
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def values_for(spec, n: int) -> list[float]:
+    """n slider values walking back and forth over the middle of the range, one step apart
+    (what a student dragging the slider sends), rounded to the slider's grid."""
+    lo, hi = spec.min / spec.scale, spec.max / spec.scale
+    start = lo + 0.2 * (hi - lo)
+    step = spec.step / spec.scale * max(1, round(0.01 * (hi - lo) / (spec.step / spec.scale)))
+    out, v, d = [], start, step
+    for _ in range(n):
+        v += d
+        if v > lo + 0.8 * (hi - lo) or v < start:
+            d = -d
+            v += 2 * d
+        out.append(round(v, 10))
+    return out
+
+
+def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int | None = None,
+                baseline: bool = True) -> dict[str, list[float]]:
+    lab = LabServer(sim_processes=sim_processes).start(lesson_id, port=free_port())
+    try:
+        with LabClient(lab.url) as client:
+            client.wait_status(1, timeout=60)
+            (session,) = lab.sessions.values()
+            spec = next(s for s in session.lesson.sliders if s.label.startswith(slider))
+            round_trip = []
+            for v in values_for(spec, n):
+                run = client.run()
+                t0 = time.perf_counter()
+                client.set_slider(spec.label, v)
+                client.wait_status(run + 1, timeout=30)
+                round_trip.append(time.perf_counter() - t0)
+            stats = list(session.stats)[-n:]
+            lesson = session.lesson
+            values = dict(session.values)
+    finally:
+        lab.stop()
+    out = {"round trip (slider sent → all figures received)": round_trip,
+           "  in the session: all figures sent": [s["total"] for s in stats],
+           "  in the session: linear figures sent": [s["linear"] for s in stats],
+           "  in the session: then waiting for the simulation": [s["simulate"] for s in stats],
+           "  in the session: then drawing it": [s["draw"] for s in stats]}
+    if baseline:
+        times = []
+        model._locus.cache_clear()
+        for v in values_for(spec, n):      # the same values again: the same cache hits and misses
+            values[spec.name] = v * spec.scale
+            t0 = time.perf_counter()
+            a = model.analyse(model.experiment(lesson, values))
+            s = model.simulate(a)
+            for fig in (figures.step_response_spec(a, s), figures.root_locus_spec(a, "Kp"),
+                        figures.root_locus_spec(a, "Kd"), figures.bode_spec(a)):
+                figures.to_json(fig)
+            figures.readout(a, s)
+            times.append(time.perf_counter() - t0)
+        out["baseline: the same work, no server, one thread"] = times
+    return out
+
+
+def load_browser_bench():
+    path = ROOT / "bench" / "browser.py"
+    if not path.is_file():
+        return None
+    spec = importlib.util.spec_from_file_location("armlab_bench_browser", path)
+    mod = importlib.util.module_from_spec(spec)
+    try:
+        spec.loader.exec_module(mod)
+    except Exception as exc:  # playwright missing, …
+        print(f"browser part unavailable: {exc}")
+        return None
+    return mod if hasattr(mod, "e2e_latency") and hasattr(mod, "time_to_ready") else None
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--n", type=int, default=50, help="slider changes timed")
+    ap.add_argument("--lesson", help="lesson id (default: the first lesson)")
+    ap.add_argument("--slider", default="K_p", help="label (prefix) of the slider moved")
+    ap.add_argument("--no-browser", action="store_true", help="skip the Chromium measurements")
+    args = ap.parse_args(argv)
+
+    from app.ui.simpool import default_processes
+
+    print(f"server side, lesson {args.lesson or '(default)'}, slider {args.slider!r}, "
+          f"{os.cpu_count()} cores:")
+    for procs in (default_processes(), 0):
+        res = server_side(args.lesson, args.slider, args.n, sim_processes=procs, baseline=procs == 0)
+        print(f" simulations in {procs} worker process{'es' * (procs != 1)}" if procs else
+              " simulations in the session's thread")
+        for name, xs in res.items():
+            print("  " + show(name, xs))
+        rt = statistics.median(res["round trip (slider sent → all figures received)"])
+        if procs == 0:
+            base = statistics.median(res["baseline: the same work, no server, one thread"])
+            print(f"  ratio round trip / baseline (medians): {rt / base:.2f}")
+
+    if args.no_browser:
+        return 0
+    browser = load_browser_bench()
+    if browser is None:
+        print("browser part unavailable (bench/browser.py with e2e_latency and time_to_ready not found)")
+        return 0
+    from app.ui import browser as B
+
+    extra = ["--lesson", args.lesson] if args.lesson else []
+    argv_serve = [sys.executable, "-m", "app.cli", "serve", "--host", "127.0.0.1", "--port", str(B.free_port()), *extra]
+    ready = browser.time_to_ready(argv_serve)
+    print(f"time from `armlab serve` to a page ready in Chromium: {ready:.2f} s")
+    with B.ServeProcess([sys.executable, "-m", "app.cli", "serve", "--host", "127.0.0.1", "--port",
+                         str(B.free_port()), *extra], cwd=str(ROOT)) as srv:
+        lat = browser.e2e_latency(srv.url, n=args.n, slider=None)
+    print("  " + show("end to end (key press → last chart redrawn)", lat))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
