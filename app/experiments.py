@@ -242,19 +242,67 @@ def reference_for(exp: JointStep, q0: np.ndarray, t0: float):
     return Step(q0, q1, t0=t0)
 
 
+def rest_state(exp: JointStep, loops: list[linear.JointLoop], q_ref: np.ndarray):
+    """Where the arm rests under its loops while the reference holds q_ref, and the current
+    (and, for a PID, the integral term) that holds it there: (q, i, integral) or None.
+
+    At rest the motors deliver τ = K_m v/(R r) and the load is g(q) + d (less a gravity
+    feedforward). Without an integrator v = K_p (θ* − θ): solve q = q* − R r² (g(q) + d)/(K_p K_m)
+    by fixed-point iteration (the course's ε_pos, all joints at once); with one, the error is
+    zero and the integral term carries v = R r (g(q*) + d)/K_m. None when the loop cannot hold
+    the arm at rest (K_p = 0, an observer whose model lacks the load, no convergence): the caller
+    then lets the arm settle in simulation."""
+    if exp.controller == "observer":
+        return None
+    robot = exp.robot
+    R = np.array([a.R for a in robot.actuators])
+    Km = np.array([a.Km for a in robot.actuators])
+    r = np.array([a.r for a in robot.actuators])
+    d = np.zeros(robot.nq)
+    d[exp.joint] = exp.d_ext
+
+    def load(q):
+        return d if exp.gravity_ff else robot.gravity(q) + d
+
+    if CONTROLLERS[exp.controller][0] == "pid" and all(lp.Ki > 0 for lp in loops):
+        v = R * r * load(q_ref) / Km
+        return q_ref.copy(), v / R, v
+    Kp = np.array([lp.Kp for lp in loops])
+    if np.any(Kp <= 0):
+        return None
+    stiffness = Kp * Km / (R * r**2)          # link side, N·m/rad
+    q = q_ref.copy()
+    for _ in range(100):
+        q_new = q_ref - load(q) / stiffness
+        if np.max(np.abs(q_new - q)) < 1e-13:
+            v = Kp * (q_ref - q_new) / r
+            return q_new, v / R, None
+        q = q_new
+    return None
+
+
 def simulate(exp: JointStep, loops: list[linear.JointLoop]) -> tuple[SimResult, float]:
     """Run the full nonlinear robot with motors. Returns the result with t = 0 at the start of
-    the motion, and the link position just before it."""
+    the motion, and the link position just before it. The arm starts at rest under its loops:
+    from rest_state when it is known, else after settling in simulation (not returned)."""
     robot = exp.robot
     sim = Simulator(robot, mode="voltage", dt=exp.dt, coulomb=exp.coulomb)
     ctrl = make_joint_controller(exp, loops)
     q0 = robot.q_home()
-    t_pre = settle_time(loops)
-    t_pre = round(t_pre / exp.period) * exp.period
     d_vec = np.zeros(robot.nq)
     d_vec[exp.joint] = exp.d_ext
     disturbance = (lambda t, q, qd, qr: d_vec) if exp.d_ext else None
     feedforward = GravityFeedforward(robot.gravity) if exp.gravity_ff else None
+    rest = rest_state(exp, loops, q0)
+    if rest is not None:
+        q_start, i_start, integral = rest
+        if integral is not None:
+            ctrl.integral0 = integral
+        res = sim.run(ctrl, reference_for(exp, q0, 0.0), exp.duration, q0=q_start, i0=i_start,
+                      disturbance=disturbance, feedforward=feedforward, noise_std=exp.noise)
+        return res, float(q_start[exp.joint])
+    t_pre = settle_time(loops)
+    t_pre = round(t_pre / exp.period) * exp.period
     res = sim.run(ctrl, reference_for(exp, q0, t_pre), t_pre + exp.duration, q0=q0,
                   disturbance=disturbance, feedforward=feedforward, noise_std=exp.noise)
     k0 = int(round(t_pre / exp.dt))

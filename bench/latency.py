@@ -1,6 +1,6 @@
 """How long a student waits after moving a slider.
 
-    python bench/latency.py [--n 50] [--lesson ID] [--slider K_p] [--no-browser]
+    python bench/latency.py [--n 50] [--lesson ID] [--slider K_p] [--students 10] [--no-browser]
 
 Server side (in this process, a LabServer on a free port and a headless websocket client that
 speaks viser's protocol, app/ui/wsclient.py):
@@ -9,7 +9,9 @@ speaks viser's protocol, app/ui/wsclient.py):
 - inside the session: slider → linear figures sent (root loci, Bode, prediction, readout), the
   simulation, the drawing of its results;
 - baseline, measured in the same run: the same computation called directly, without a server
-  (model.analyse + model.simulate + building every figure), so the ratio says what the server adds.
+  (model.analyse + model.simulate + building every figure), so the ratio says what the server adds;
+- a class: --students sessions moving their slider at the same moment (each one's round trip).
+Both with the simulations in a worker process and in the session's own thread.
 
 In Chromium (bench/browser.py, when present): key press on the slider → last chart redrawn,
 and `armlab serve` started → page ready.
@@ -73,6 +75,7 @@ def values_for(spec, n: int) -> list[float]:
 
 def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int | None = None,
                 baseline: bool = True) -> dict[str, list[float]]:
+    model._locus.cache_clear()              # each configuration starts cold
     lab = LabServer(sim_processes=sim_processes).start(lesson_id, port=free_port())
     try:
         with LabClient(lab.url) as client:
@@ -113,6 +116,38 @@ def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int |
     return out
 
 
+def class_of(lesson_id: str | None, slider: str, students: int, rounds: int,
+             sim_processes: int | None = None) -> list[float]:
+    """`students` websocket clients move the same slider at the same moment, `rounds` times;
+    each one's round trip (slider sent → its own figures received)."""
+    import concurrent.futures as cf
+
+    model._locus.cache_clear()
+    lab = LabServer(sim_processes=sim_processes).start(lesson_id, port=free_port())
+    try:
+        clients = [LabClient(lab.url) for _ in range(students)]
+        for c in clients:
+            c.wait_status(1, timeout=120)
+        spec = next(s for s in next(iter(lab.sessions.values())).lesson.sliders if s.label.startswith(slider))
+        out: list[float] = []
+
+        def move(c: LabClient, v: float) -> float:
+            run = c.run()
+            t0 = time.perf_counter()
+            c.set_slider(spec.label, v)
+            c.wait_status(run + 1, timeout=120)
+            return time.perf_counter() - t0
+
+        with cf.ThreadPoolExecutor(students) as pool:
+            for v in values_for(spec, rounds):
+                out += list(pool.map(lambda c: move(c, v), clients))
+        for c in clients:
+            c.close()
+    finally:
+        lab.stop()
+    return out
+
+
 def load_browser_bench():
     path = ROOT / "bench" / "browser.py"
     if not path.is_file():
@@ -132,6 +167,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--n", type=int, default=50, help="slider changes timed")
     ap.add_argument("--lesson", help="lesson id (default: the first lesson)")
     ap.add_argument("--slider", default="K_p", help="label (prefix) of the slider moved")
+    ap.add_argument("--students", type=int, default=10, help="sessions moving a slider at once (1: skip)")
     ap.add_argument("--no-browser", action="store_true", help="skip the Chromium measurements")
     args = ap.parse_args(argv)
 
@@ -139,16 +175,21 @@ def main(argv: list[str] | None = None) -> int:
 
     print(f"server side, lesson {args.lesson or '(default)'}, slider {args.slider!r}, "
           f"{os.cpu_count()} cores:")
-    for procs in (default_processes(), 0):
+    for procs in (default_processes() or 1, 0):
         res = server_side(args.lesson, args.slider, args.n, sim_processes=procs, baseline=procs == 0)
-        print(f" simulations in {procs} worker process{'es' * (procs != 1)}" if procs else
-              " simulations in the session's thread")
+        print(f" simulations in {procs} worker process{'es' * (procs != 1)}"
+              f"{' (the default)' if procs == default_processes() else ''}" if procs else
+              f" simulations in the session's thread{' (the default)' if default_processes() == 0 else ''}")
         for name, xs in res.items():
             print("  " + show(name, xs))
         rt = statistics.median(res["round trip (slider sent → all figures received)"])
         if procs == 0:
             base = statistics.median(res["baseline: the same work, no server, one thread"])
             print(f"  ratio round trip / baseline (medians): {rt / base:.2f}")
+
+    if args.students > 1:
+        xs = class_of(args.lesson, args.slider, args.students, rounds=max(3, args.n // args.students))
+        print("  " + show(f"{args.students} students moving a slider at once", xs))
 
     if args.no_browser:
         return 0

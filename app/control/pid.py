@@ -81,6 +81,9 @@ class PID(Controller):
             raise ValueError("Tt is the back-calculation tracking time: it needs antiwindup='backcalc'")
         self.derivative, self.antiwindup = derivative, antiwindup
         self.integral: np.ndarray | None = None
+        # what the integral term holds when reset: a loop starting at rest under a load starts
+        # with the integrator already carrying it (see app.experiments.rest_state)
+        self.integral0: np.ndarray | None = None
         self._e_prev: np.ndarray | None = None
         self._d_prev: np.ndarray | None = None
         self._pending: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
@@ -88,7 +91,7 @@ class PID(Controller):
     def reset(self, n: int, e0: np.ndarray | None = None) -> None:
         for name in ("Kp", "Ki", "Kd", "tau") + (("Tt",) if self.Tt is not None else ()):
             joint_vector(name, getattr(self, name), n)
-        self.integral = np.zeros(n)
+        self.integral = np.zeros(n) if self.integral0 is None else joint_vector("integral0", self.integral0, n)
         self._TKi = self.period * self.Ki
         self._e_prev = joint_vector("e0", 0.0 if e0 is None else e0, n)
         self._d_prev = np.zeros(n)

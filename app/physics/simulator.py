@@ -140,7 +140,7 @@ class Simulator:
         return q / self.r if self.mode == "voltage" else q
 
     def run(self, controller: Controller, reference: Reference, duration: float,
-            q0: np.ndarray | None = None, qd0: np.ndarray | None = None,
+            q0: np.ndarray | None = None, qd0: np.ndarray | None = None, i0: np.ndarray | None = None,
             disturbance: TorqueFn | None = None, feedforward: TorqueFn | None = None,
             noise_std: float = 0.0, seed: int = 0, blowup: float = 1e3) -> SimResult:
         """Simulate ``duration`` seconds.
@@ -150,6 +150,7 @@ class Simulator:
         feedforward: a link torque added to the command (converted to volts in voltage mode as
         v = R r τ / K_m, the voltage that holds τ at rest).
         noise_std: standard deviation of the position measurement noise, in controller units.
+        q0, qd0, i0: the initial state (default: the robot's home pose at rest, no current).
         blowup: the norm of the state [q, q̇, i] (rad, rad/s, A) beyond which the motion is
         declared divergent.
         """
@@ -194,6 +195,8 @@ class Simulator:
         q[:] = self.robot.q_home() if q0 is None else q0
         if qd0 is not None:
             qd[:] = qd0
+        if i0 is not None and voltage:
+            z[2 * n:3 * n] = i0
 
         N = n_steps + 1
         n_ctrl = n_steps // m + 1

@@ -24,7 +24,7 @@ FONT = {"family": "Inter, Segoe UI, Helvetica, Arial, sans-serif", "size": 13, "
 _TEMPLATE = {"layout": {"colorway": [BLUE, ORANGE, GREEN, RED, GREY], "hovermode": "closest"}}
 _AXIS = {"showgrid": True, "gridcolor": "#e9ecef", "zeroline": False, "linecolor": "#adb5bd",
          "showline": True, "ticks": "outside", "tickcolor": "#adb5bd", "automargin": True}
-MAX_POINTS = 800      # samples per drawn curve (the JSON travels on every update)
+MAX_POINTS = 500      # samples per drawn curve (the JSON travels on every update)
 
 
 def _spec(data: list[dict], layout: dict) -> dict:

@@ -19,6 +19,7 @@ from app.physics.robot import Robot
 REPLAY_FPS = 40.0          # pose updates per second during a replay (≥ 30 asked)
 HOLD_START_S = 0.6         # the arm rests at the start pose before each replay …
 HOLD_END_S = 1.2           # … and at the end pose after it
+LABEL_EVERY = 4            # the clock label changes at REPLAY_FPS / 4 (text costs the browser more)
 REPLAYS = 8                # then it stays at the end pose (an idle tab costs nothing)
 _MOVED = 1e-7              # a link is re-sent when its pose changed by more than this
 
@@ -75,8 +76,9 @@ class ArmScene:
                 h = scene.add_icosphere(name, radius=v.size[0], **kw)
             self._handles.append(h)
         self._ring(scene, poses)
-        top = max(T[2, 3] for _, T in poses)
-        self.label = scene.add_label(f"{root}/readout", "", position=(0.0, 0.0, top + 0.35),
+        pts = self._corners()
+        self._label_at = np.array([*(pts.min(axis=0) + pts.max(axis=0))[:2] / 2, pts[:, 2].max() + 0.06])
+        self.label = scene.add_label(f"{root}/readout", "", position=self._label_at,
                                      font_screen_scale=1.25, anchor="bottom-center")
         self._handles.append(self.label)
 
@@ -113,20 +115,23 @@ class ArmScene:
         return sent
 
     def extent(self) -> tuple[np.ndarray, float]:
-        """(centre, radius) of a sphere around every shape at the current pose (the corners of
-        each shape's bounding box, in world coordinates)."""
-        pose = {link: T for link, T in self._last.items()}
+        """(centre, radius) of a sphere around every shape at the current pose, for the camera
+        (the clock label, just above the highest shape, falls inside it)."""
+        pts = self._corners()
+        centre = (pts.min(axis=0) + pts.max(axis=0)) / 2
+        return centre, float(np.max(np.linalg.norm(pts - centre, axis=1)))
+
+    def _corners(self) -> np.ndarray:
+        """The corners of each shape's bounding box at the current pose, world coordinates."""
         corners = []
         for v in self.robot.visuals:
             half = (np.array(v.size) / 2 if v.shape == "box" else
                     np.array([v.size[0], v.size[0], v.size[1] / 2]) if v.shape == "cylinder" else
                     np.full(3, v.size[0]))
             box = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
-            T = pose[v.link] @ v.origin
+            T = self._last[v.link] @ v.origin
             corners.append(box @ T[:3, :3].T + T[:3, 3])
-        pts = np.concatenate(corners) if corners else np.zeros((1, 3))
-        centre = (pts.min(axis=0) + pts.max(axis=0)) / 2
-        return centre, float(np.max(np.linalg.norm(pts - centre, axis=1)))
+        return np.concatenate(corners) if corners else np.zeros((1, 3))
 
     def remove(self) -> None:
         for h in self._handles + list(self._frames.values()):
@@ -190,10 +195,10 @@ class Replay:
             if track is not None:
                 self._play(*track)
 
-    def _frame(self, Q: np.ndarray, i: int, label) -> None:
+    def _frame(self, Q: np.ndarray, i: int, label, with_label: bool = True) -> None:
         with self._atomic():
             self.arm.show(Q[i])
-            if label is not None:
+            if label is not None and with_label:
                 self.arm.label.text = label(i)
         self.frames += 1
 
@@ -209,8 +214,9 @@ class Replay:
             while True:
                 elapsed = time.monotonic() - start
                 i = min(int(np.searchsorted(t, elapsed)), len(t) - 1)
-                self._frame(Q, i, label)
-                if i == len(t) - 1:
+                last = i == len(t) - 1
+                self._frame(Q, i, label, with_label=last or n % LABEL_EVERY == 0)
+                if last:
                     break
                 n += 1
                 if self._wake.wait(max(0.0, start + n * period - time.monotonic())):

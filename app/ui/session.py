@@ -33,10 +33,17 @@ log = logging.getLogger("armlab.ui")
 # A student who leaves while their arm is being posed: the last frames go nowhere, as expected.
 warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection", category=UserWarning)
 
-LEFT_WIDTH = 360            # main panel (lesson picker, sliders, readout, exercises) [px]
-RIGHT_WIDTH = 500           # plot column: charts get ≥ 480 px of it [px]
+# Column widths [px] by browser width: the main panel (lesson picker, sliders, readout,
+# exercises) on the left, the plots on the right (a chart gets the column minus ~20 px, ≥ 450 px
+# from 1280 px up), the 3D arm in between, as wide as what is left.
+LAYOUTS = ((1800, 400, 640), (1500, 380, 560), (0, 360, 500))   # (from width, left, right)
+
+
+def column_widths(window_width: int) -> tuple[int, int]:
+    return next((left, right) for w, left, right in LAYOUTS if window_width >= w)
 STORAGE_KEY = "armlab.lesson"
 STATUS_COMPUTING = "Status: computing…"
+SLOW_SIMULATION_S = 0.15    # a simulation expected to take longer gets the prediction drawn first
 
 
 def status_done(run: int) -> str:
@@ -107,6 +114,7 @@ class Session:
         self.values: dict[str, float] = {}
         self.run = 0                                  # computations completed and sent
         self.shown_values: dict[str, float] = {}     # the values of the run on screen
+        self._sim_seconds = 0.0                       # recent simulation time (moving average)
         self.stats: deque[dict[str, float]] = deque(maxlen=1000)   # per run: seconds per phase
         self.errors = 0
         self.inbox = Inbox()
@@ -156,8 +164,13 @@ class Session:
         gui = self.client.gui
         gui.configure_theme(dark_mode=False, show_logo=False, show_share_button=False,
                             brand_color=(31, 95, 191))
+        try:
+            width = self.client.camera.image_width
+        except AssertionError:            # no camera message yet
+            width = 1280
+        self.left_width, self.right_width = column_widths(width)
         gui.main_panel.dock_left()
-        gui.main_panel.set_width(LEFT_WIDTH)
+        gui.main_panel.set_width(self.left_width)
         labels = [le.label for le in self.lessons.values()]
         self._id_of_label = {le.label: le.id for le in self.lessons.values()}
         self.picker = gui.add_dropdown("Lesson", options=labels, initial_value=labels[0])
@@ -244,6 +257,7 @@ class Session:
             if job is not None:
                 job.cancel()                              # a no-op once it ran
         t2 = time.perf_counter()
+        self._sim_seconds = 0.5 * self._sim_seconds + 0.5 * (t2 - t1)
         for view in self._views:
             view.simulated(a, s)
         self.run += 1
@@ -310,7 +324,7 @@ class Session:
         plots = [v for v in lesson.views if v in PLOTS]
         top = gui.add_panel()
         top.dock_right()
-        top.set_width(RIGHT_WIDTH)
+        top.set_width(self.right_width)
         bottom = gui.add_panel()
         bottom.dock_below(top)
         self._lesson_handles += [top, bottom]
@@ -332,7 +346,8 @@ class Session:
             with container:
                 yield
 
-        ctx = ViewContext(self.client, lesson, controls, plot_tab, on_camera=self._frame_camera)
+        ctx = ViewContext(self.client, lesson, controls, plot_tab, on_camera=self._frame_camera,
+                          simulation_is_slow=lambda: self._sim_seconds > SLOW_SIMULATION_S)
         # plots in the lesson's order (the first one alone on top), then the rest
         for name in plots + [v for v in lesson.views if v not in PLOTS]:
             self._views.append(VIEWS[name](ctx))
@@ -376,8 +391,9 @@ class Session:
         log.debug("camera %s x %s, fov %s", w, h, fov)
         if fov > 3.2:                      # degrees, whatever the client sent
             fov = fov * 3.141592653589793 / 180
-        if w > LEFT_WIDTH + RIGHT_WIDTH + 200:   # the size before the panels docked
-            w -= LEFT_WIDTH + RIGHT_WIDTH
+        docked = self.left_width + self.right_width
+        if w > docked + 200:               # the size before the panels docked
+            w -= docked
         centre, radius = arm.extent()
         scene.frame_camera(cam, centre, radius, fov, max(0.3, w / max(h, 1)))
 

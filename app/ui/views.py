@@ -20,13 +20,15 @@ PLOT_ASPECT = 0.66          # height / width of a chart (viser: height = width Ã
 @dataclass
 class ViewContext:
     """What a view may use: the browser (client), the lesson, the main panel's container for
-    controls (`controls()` enters it), a tab in the plot area (`plot_tab(title)`)."""
+    controls (`controls()` enters it), a tab in the plot area (`plot_tab(title)`), the session's
+    camera framing (`on_camera(arm)`) and whether simulations take a while at the moment."""
 
     client: object
     lesson: Lesson
     controls: Callable[[], ContextManager]
     plot_tab: Callable[[str], ContextManager]
     on_camera: Callable[[scene.ArmScene], None] = lambda arm: None
+    simulation_is_slow: Callable[[], bool] = lambda: True
 
 
 class View:
@@ -71,14 +73,20 @@ class PlotView(View):
 
 
 class StepResponseView(PlotView):
+    """The simulation over the prediction. The prediction is drawn at once (over the previous
+    simulation, greyed) only when the new simulation will take a while: otherwise the chart
+    waits for it and is drawn once, which halves the browser's work while a slider is dragged."""
+
     title = "Step response"
 
     def __init__(self, ctx: ViewContext):
         super().__init__(ctx)
         self._last_sim: Simulation | None = None
+        self._slow = ctx.simulation_is_slow
 
     def linear(self, a: Analysis) -> None:
-        self.show(figures.step_response_spec(a, self._last_sim, stale=True))
+        if self._last_sim is None or self._slow():
+            self.show(figures.step_response_spec(a, self._last_sim, stale=True))
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         self._last_sim = s

@@ -160,8 +160,11 @@ def test_slider_moves_the_step_response(open_page, screenshot_dir):
 def test_two_students_are_independent(open_page, lab):
     lesson = lesson_with("Kp")
     spec = lesson.slider("Kp")
+    before = set(lab.sessions)                            # sessions of earlier tests may linger
     a, run_a = open_lesson(open_page, lesson)
     b, run_b = open_lesson(open_page, lesson)
+    ours = [s for cid, s in list(lab.sessions.items()) if cid not in before]
+    assert len(ours) == 2, f"{len(ours)} new sessions on the server for two pages"
     a0, b0 = step_plot(a), step_plot(b)
     assert max_change(a0, b0) == 0.0, "two fresh pages of one lesson should show the same chart"
 
@@ -175,7 +178,7 @@ def test_two_students_are_independent(open_page, lab):
     assert B.status_run(b) == run_b, "B's page recomputed when A moved a slider"
     assert max_change(b0, step_plot(b)) == 0.0, "B's chart changed when A moved a slider"
     assert float(B.slider(b, spec.label).get_attribute("aria-valuenow")) == pytest.approx(spec.initial / spec.scale)
-    kp = sorted(s.values.get("Kp") for s in lab.sessions.values() if s.lesson and s.lesson.id == lesson.id)
+    kp = sorted(s.values.get("Kp") for s in ours)
     assert kp == pytest.approx([spec.initial, spec.initial + spec.step]), f"server-side K_p of the sessions: {kp}"
 
 

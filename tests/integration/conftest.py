@@ -11,6 +11,11 @@ from app.ui.server import LabServer
 from app.ui.wsclient import LabClient
 
 
+def pytest_configure(config):
+    # as in app/ui/session.py: the last frames of a student who just left go nowhere
+    config.addinivalue_line("filterwarnings", r"ignore:Queued a \w+ on a closed connection:UserWarning")
+
+
 def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))

@@ -72,6 +72,21 @@ def test_marked_poles_follow_the_slider(connect):
     np.testing.assert_allclose(np.sort_complex(x + 1j * y), poles, rtol=1e-9, atol=1e-9)
 
 
+def test_figures_are_sent_only_when_they_change(connect):
+    from app.ui.views import RootLocusView, StepResponseView
+
+    a, sa = connect()
+    loci = [v for v in sa.views if isinstance(v, RootLocusView)]
+    step = next(v for v in sa.views if isinstance(v, StepResponseView))
+    before = [v.sends for v in loci], step.sends
+    a.set_slider("θ* step", 2.0)              # the step size does not change the loop
+    a.wait_status(2)
+    assert [v.sends for v in loci] == before[0] and step.sends > before[1]
+    a.set_slider("K_d", 0.1)                  # the gains do
+    a.wait_status(3)
+    assert all(v.sends > n for v, n in zip(loci, before[0]))
+
+
 def test_latest_value_wins(connect):
     a, sa = connect()
     values = [20.0 + 0.5 * i for i in range(1, 31)]

@@ -132,3 +132,26 @@ def test_observer_based_loop_reaches_the_target(capsys):
     assert m["stable"] is True
     # gravity is not in the observer's model: the error stays within a few ε_pos of the target
     assert abs(m["final_error"]) < 0.05 * abs(p["step"])
+
+
+@pytest.mark.parametrize("controller", ["tacho", "pid", "state_feedback"])
+def test_rest_state_is_an_equilibrium_of_the_simulated_robot(controller):
+    """The arm starts where its loops hold it against gravity: held there, it does not move."""
+    import numpy as np
+
+    from app import experiments
+    from app.physics.simulator import Simulator
+    from app.references import Step
+
+    exp, loops = experiments.resolve(experiments.load("puma560", joint=1, controller=controller, coulomb=0.0))
+    q0 = exp.robot.q_home()
+    q, i, integral = experiments.rest_state(exp, loops, q0)
+    ctrl = experiments.make_joint_controller(exp, loops)
+    if integral is not None:
+        ctrl.integral0 = integral
+    res = Simulator(exp.robot, "voltage", dt=1e-3).run(ctrl, Step(q0, q0), 1.0, q0=q, i0=i)
+    assert np.max(np.abs(res.q - q)) < 1e-9
+    if controller == "pid":
+        assert np.max(np.abs(q - q0)) == 0.0        # the integrator holds the load: no sag
+    else:
+        assert np.max(np.abs(q - q0)) > 1e-4        # the gravity sag, the course's ε_pos
