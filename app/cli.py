@@ -48,6 +48,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     try:
         exp = experiments.load(args.robot, joint=args.joint - 1, controller=args.controller,
                                duration=args.duration, reference=args.reference, antiwindup=args.antiwindup,
+                               target_pose=args.pose,
                                **{k: v for k, v in values.items() if k != "r"})
     except RobotFileError as e:
         print(f"armlab: error: {e}", file=sys.stderr)
@@ -71,12 +72,15 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--robot", default="pendulum")
     run.add_argument("--joint", type=int, default=1, help="joint number, from 1")
     run.add_argument("--controller", default="tacho", choices=["p", "pd", "tacho", "pid", "pid_error", "state_feedback", "observer", "lqr"])
-    run.add_argument("--reference", default="step", choices=["step", "ramp", "quintic"],
-                     help="step (default), ramp (slope rate) or quintic (the step in T_move seconds)")
+    run.add_argument("--reference", default="step", choices=["step", "ramp", "quintic", "pose"],
+                     help="step (default), ramp (slope rate), quintic (the step in T_move seconds) or "
+                          "pose (every joint to --pose in T_move seconds)")
+    run.add_argument("--pose", help="the named pose of --reference pose (e.g. qr for the PUMA)")
     run.add_argument("--antiwindup", default="none", choices=["none", "clamp", "backcalc"], help="PID only")
     run.add_argument("--set", action="append", metavar="NAME=VALUE",
                      help="Kp, Kd, Ki, r, J_eff, step, period, dt, coulomb, rate, T_move, tau, noise, "
-                          "d_ext, v_max, gravity_ff, wn_des, zeta_des, obs_factor, Q_theta, Q_omega, R_u "
+                          "d_ext, v_max, gravity_ff, R, L, Km, Kb, Jm, Bm, wn_des, zeta_des, obs_factor, "
+                          "Q_theta, Q_omega, R_u "
                           "(motor side, SI)")
     run.add_argument("--duration", type=float, default=2.0, help="seconds after the step")
     run.add_argument("--json", action="store_true", help="print one JSON object")

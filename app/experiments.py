@@ -28,7 +28,8 @@ CONTROLLERS = {"p": ("pd", "pd"), "pd": ("pd", "pd"), "tacho": ("tacho", "tacho"
                "state_feedback": ("state_feedback", "tacho"), "observer": ("observer", "tacho"),
                "lqr": ("lqr", "tacho")}
 STATE_SPACE = ("state_feedback", "observer", "lqr")
-REFERENCES = ("step", "ramp", "quintic")
+REFERENCES = ("step", "ramp", "quintic", "pose")
+ACTUATOR_FIELDS = ("R", "L", "Km", "Kb", "Jm", "Bm")
 ANTIWINDUP = ("none", "clamp", "backcalc")
 
 JOINT_STEP_PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
@@ -48,6 +49,12 @@ JOINT_STEP_PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("d_ext", -1e4, 1e4, "N·m", "constant load torque added on the stepped joint (link side)"),
     ParamSpec("v_max", 0.1, 1000.0, "V", "voltage limit of the stepped joint's drive"),
     ParamSpec("gravity_ff", 0.0, 1.0, "", "gravity compensation g(q) fed forward (0 = off, 1 = on)"),
+    ParamSpec("R", 0.01, 100.0, "Ω", "armature resistance of the stepped joint's motor"),
+    ParamSpec("L", 1e-7, 1.0, "H", "armature inductance of the stepped joint's motor"),
+    ParamSpec("Km", 1e-3, 10.0, "N·m/A", "torque constant of the stepped joint's motor"),
+    ParamSpec("Kb", 1e-3, 10.0, "V·s/rad", "back-emf constant of the stepped joint's motor"),
+    ParamSpec("Jm", 1e-8, 1.0, "kg·m²", "rotor (+ gear) inertia of the stepped joint's motor"),
+    ParamSpec("Bm", 0.0, 10.0, "N·m·s/rad", "motor (+ gear) viscous friction of the stepped joint"),
     ParamSpec("wn_des", 1.0, 2000.0, "rad/s", "desired closed-loop ω_n (state_feedback, observer)"),
     ParamSpec("zeta_des", 0.05, 5.0, "", "desired closed-loop ζ (state_feedback, observer)"),
     ParamSpec("obs_factor", 1.0, 50.0, "", "observer poles = this × the controller poles (observer)"),
@@ -72,6 +79,8 @@ class JointStep:
     dt: float = 1e-3
     coulomb: float = 1.0
     reference: str = "step"    # step | ramp | quintic (a quintic move of size `step` in T_move)
+    #                            | pose (every joint moves to the named pose by a quintic in T_move)
+    target_pose: str | None = None
     rate: float = 1.0          # motor rad/s, ramp only
     T_move: float = 0.5
     tau: float = 0.0
@@ -80,6 +89,12 @@ class JointStep:
     d_ext: float = 0.0
     v_max: float | None = None
     gravity_ff: float = 0.0
+    R: float | None = None        # actuator values of the stepped joint (None: the robot file's)
+    L: float | None = None
+    Km: float | None = None
+    Kb: float | None = None
+    Jm: float | None = None
+    Bm: float | None = None
     wn_des: float | None = None   # None: the default rule's ω_n
     zeta_des: float = 1.0
     obs_factor: float = 5.0
@@ -157,9 +172,15 @@ def resolve(exp: JointStep) -> tuple[JointStep, list[linear.JointLoop]]:
         raise ParamError(f"unknown reference {exp.reference!r}; allowed: {', '.join(REFERENCES)}")
     if exp.antiwindup not in ANTIWINDUP:
         raise ParamError(f"unknown antiwindup {exp.antiwindup!r}; allowed: {', '.join(ANTIWINDUP)}")
-    if exp.v_max is not None:
-        robot = with_actuator(robot, exp.joint, v_max=exp.v_max)
+    changed = {f: getattr(exp, f) for f in ACTUATOR_FIELDS + ("v_max",) if getattr(exp, f) is not None}
+    if changed:
+        robot = with_actuator(robot, exp.joint, **changed)
         exp = replace(exp, robot=robot)
+    if exp.reference == "pose":
+        if exp.target_pose not in robot.poses:
+            raise ParamError(f"reference 'pose' needs target_pose, one of {', '.join(robot.poses)}; got {exp.target_pose!r}")
+        a = robot.actuators[exp.joint]
+        exp = replace(exp, step=float(robot.poses[exp.target_pose][exp.joint] - robot.q_home()[exp.joint]) / a.r)
     pid = exp.controller.startswith("pid")
     structure = CONTROLLERS[exp.controller][1]
     loops = []
@@ -239,6 +260,8 @@ def reference_for(exp: JointStep, q0: np.ndarray, t0: float):
         return Ramp(q0, rate, t0=t0)
     if exp.reference == "quintic":
         return Quintic(q0, q1, T=exp.T_move, t0=t0)
+    if exp.reference == "pose":
+        return Quintic(q0, exp.robot.poses[exp.target_pose], T=exp.T_move, t0=t0)
     return Step(q0, q1, t0=t0)
 
 
