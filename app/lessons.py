@@ -34,10 +34,22 @@ import yaml
 from latex2mathml.converter import convert as _latex_to_mathml
 
 from app import LESSONS_DIR, ROOT
-from app.experiments import CONTROLLERS, JOINT_STEP_PARAMS
+from app.experiments import ANTIWINDUP, CONTROLLERS, JOINT_STEP_PARAMS, REFERENCES
 
 # The views a lesson may ask for; app/ui/views.py implements exactly these (a unit test checks).
 VIEW_NAMES = ("arm", "step_response", "root_locus_kp", "root_locus_kd", "bode", "readout", "exercise")
+VIEW_NAMES += ("pid_forms", "antiwindup_compare", "symmetric_optimum", "state_space_compare", "pole_map")
+VIEW_NAMES += ("motor_speed_step", "motor_bode", "motor_readout", "j_eff_motion", "disturbance_parts", "gear_sweep")
+VIEW_NAMES += ("structure_compare", "pole_zero", "voltage", "voltage_filter", "routh", "actions", "error_vs_gain", "ramp_error")
+
+# Buttons a lesson may offer (`actions:`, shown by the view "actions"), each with the sliders it
+# sets; app/ui/views_pd.py ACTION_RULES implements exactly these (a unit test checks).
+ACTIONS: dict[str, tuple[str, ...]] = {"kd_for_critical_damping": ("Kd",)}
+# Plot views that may hold some gains fixed (`hold: {root_locus_kp: {Kd: 0}}`, the notes' K_p locus).
+HOLDABLE = {"root_locus_kp": ("Kd", "Ki"), "root_locus_kd": ("Kp", "Ki")}
+
+# Text-valued experiment fields a lesson may offer as a dropdown (`choices:`), with their allowed values.
+CHOICE_FIELDS: dict[str, tuple[str, ...]] = {"antiwindup": ANTIWINDUP}
 
 # Quantities an exercise may check; app/ui/model.py evaluates exactly these (a unit test checks).
 # "linear": from the linear model (known at once); "sim": from the simulated nonlinear robot.
@@ -53,14 +65,24 @@ QUANTITIES: dict[str, tuple[str, str, str]] = {
     "final_error": ("final error θ* − θ of the simulated robot", "rad", "sim"),
     "abs_final_error": ("|θ* − θ| at the end of the simulation", "rad", "sim"),
     "peak_voltage": ("largest armature voltage |v| of the simulation", "V", "sim"),
+    "eps_vel": ("ε_vel of the course formula on the ramp θ̇₁ = rate (linear model)", "rad", "linear"),
+    "reduction_ratio": ("(L/R)/(J_eff/B_m), the notes' test of the reduced motor model", "", "linear"),
+    "pole_ratio": ("|mechanical pole| / |electrical pole| of the motor with its load", "", "linear"),
+    "B_eff": ("B_eff = B_m + K_b K_m / R", "N·m·s/rad", "linear"),
+    "j_eff_spread": ("spread of J_eff(q), (max − min)/mean, over the joint ranges", "", "linear"),
+    "coupling_peak": ("largest |Σ_{j≠k} d_kj q̈_j| along the simulated motion", "N·m", "sim"),
+    "ti_td_ratio": ("T_i/T_d of the PID in standard form (a series form needs ≥ 4)", "", "linear"),
 }
 
 EXPERIMENTS = ("joint-step",)
 _LESSON_KEYS = {"id": True, "chapter": True, "title": True, "robot": True, "scenario": True,
-                "sliders": True, "views": True, "exercises": False}
-_SCENARIO_KEYS = {"experiment": True, "joint": True, "controller": True, "duration": False, "fixed": False}
+                "sliders": True, "views": True, "exercises": False, "choices": False,
+                "actions": False, "hold": False}
+_SCENARIO_KEYS = {"experiment": True, "joint": True, "controller": True, "duration": False, "fixed": False,
+                  "reference": False, "target_pose": False}
 _SLIDER_KEYS = {"name": True, "symbol": True, "unit": True, "min": True, "max": True, "step": True,
                 "initial": True, "group": False, "scale": False}
+_CHOICE_KEYS = {"name": True, "label": True, "options": True, "initial": True, "group": False}
 _EXERCISE_KEYS = {"question": True, "check": True, "given": False}
 _CHECK_KEYS = {"quantity": True, "target": False, "tol": False, "min": False, "max": False}
 _ID_RE = re.compile(r"^[a-z0-9][a-z0-9-]{0,63}$")
@@ -95,6 +117,17 @@ class Slider:
     def clamp(self, value: float) -> float:
         """The SI value nearest to `value` inside [min, max]."""
         return min(max(float(value), self.min), self.max)
+
+
+@dataclass(frozen=True)
+class Choice:
+    """A dropdown for a text-valued experiment field (CHOICE_FIELDS), e.g. the anti-windup."""
+
+    name: str
+    label: str
+    options: tuple[str, ...]
+    initial: str
+    group: str = "Parameters"
 
 
 @dataclass(frozen=True)
@@ -139,6 +172,8 @@ class Scenario:
     controller: str
     duration: float = 1.0
     fixed: tuple[tuple[str, float], ...] = ()
+    reference: str = "step"     # app.experiments.REFERENCES; "pose": every joint to target_pose
+    target_pose: str | None = None
 
 
 @dataclass(frozen=True)
@@ -153,6 +188,13 @@ class Lesson:
     exercises: tuple[Exercise, ...]
     body: str                   # Markdown with MathML
     source: Path = field(compare=False)
+    choices: tuple[Choice, ...] = ()
+    actions: tuple[str, ...] = ()                                    # ACTIONS names
+    hold: tuple[tuple[str, tuple[tuple[str, float], ...]], ...] = ()  # view → gains it holds
+
+    def held(self, view: str) -> dict[str, float]:
+        """The gains the view `view` holds fixed (empty: it uses the sliders' values)."""
+        return dict(dict(self.hold).get(view, ()))
 
     @property
     def label(self) -> str:
@@ -162,8 +204,9 @@ class Lesson:
     def slider(self, name: str) -> Slider:
         return next(s for s in self.sliders if s.name == name)
 
-    def initial_values(self) -> dict[str, float]:
-        return {s.name: s.initial for s in self.sliders}
+    def initial_values(self) -> dict[str, float | str]:
+        """Slider values (SI) and, for the lesson's choices, their initial text values."""
+        return {**{s.name: s.initial for s in self.sliders}, **{c.name: c.initial for c in self.choices}}
 
 
 def chapter_key(chapter: str) -> tuple:
@@ -375,7 +418,13 @@ def _scenario(doc: _Doc, raw: Any, robot_name: str) -> Scenario:
         path = f"scenario.fixed.{name}"
         _param(doc, name, path)
         pairs.append((name, _in_spec(doc, name, _number(doc, value, path), path)))
-    return Scenario(s["experiment"], joint, s["controller"], duration, tuple(pairs))
+    reference, pose = s.get("reference", "step"), s.get("target_pose")
+    if reference not in REFERENCES:
+        raise doc.error("scenario.reference", f"unknown reference {reference!r} (allowed: {', '.join(REFERENCES)})")
+    if (reference == "pose") != (pose is not None) or (pose is not None and pose not in robot.poses):
+        raise doc.error("scenario.target_pose", f"reference 'pose' needs target_pose, one of the poses of "
+                                                f"{robot.name}: {', '.join(robot.poses)} (and only it); got {pose!r}")
+    return Scenario(s["experiment"], joint, s["controller"], duration, tuple(pairs), reference, pose)
 
 
 def _slider(doc: _Doc, raw: Any, i: int) -> Slider:
@@ -400,6 +449,25 @@ def _slider(doc: _Doc, raw: Any, i: int) -> Slider:
     group = _text(doc, s.get("group", "Parameters"), f"{path}.group")
     return Slider(name, _text(doc, s["symbol"], f"{path}.symbol"), unit.strip(), lo, hi, step, initial,
                   group, scale)
+
+
+def _choice(doc: _Doc, raw: Any, i: int) -> Choice:
+    path = f"choices[{i}]"
+    c = _keys(doc, raw, path, _CHOICE_KEYS)
+    name = c["name"]
+    if name not in CHOICE_FIELDS:
+        raise doc.error(f"{path}.name", f"unknown choice {name!r} (allowed: {', '.join(CHOICE_FIELDS)})")
+    options = c["options"]
+    if not isinstance(options, list) or not options:
+        raise doc.error(f"{path}.options", "must be a non-empty list")
+    for j, o in enumerate(options):
+        if o not in CHOICE_FIELDS[name] or options.index(o) != j:
+            raise doc.error(f"{path}.options[{j}]", f"{o!r} is not a value of {name} or is given twice "
+                                                     f"(allowed: {', '.join(CHOICE_FIELDS[name])})")
+    if c["initial"] not in options:
+        raise doc.error(f"{path}.initial", f"must be one of the options {', '.join(options)}, got {c['initial']!r}")
+    group = _text(doc, c.get("group", "Parameters"), f"{path}.group")
+    return Choice(name, _text(doc, c["label"], f"{path}.label"), tuple(options), c["initial"], group)
 
 
 def _exercise(doc: _Doc, raw: Any, i: int, sliders: dict[str, Slider]) -> Exercise:
@@ -512,6 +580,15 @@ def load_lesson(path: Path) -> Lesson:
         if views.index(v) != i:
             raise doc.error(f"views[{i}]", f"view {v!r} is given twice")
 
+    raw_ch = raw.get("choices") or []
+    if not isinstance(raw_ch, list):
+        raise doc.error("choices", "must be a list")
+    choices = tuple(_choice(doc, c, i) for i, c in enumerate(raw_ch))
+    for i, c in enumerate(choices):
+        if [x.name for x in choices].index(c.name) != i or c.name in dict(scenario.fixed):
+            raise doc.error(f"choices[{i}].name", f"{c.name!r} is given twice")
+
+    actions, hold = _actions_and_hold(doc, raw, views, {s.name for s in sliders})
     raw_ex = raw.get("exercises") or []
     if not isinstance(raw_ex, list):
         raise doc.error("exercises", "must be a list")
@@ -526,7 +603,36 @@ def load_lesson(path: Path) -> Lesson:
         line = body_line + body.count("\n", 0, exc.offset)
         raise LessonError(f"{where}:{line}: field 'body': {exc}") from None
     return Lesson(lesson_id, chapter, title, raw["robot"], scenario, sliders, tuple(views), exercises,
-                  body_md, path)
+                  body_md, path, choices, actions, hold)
+
+
+def _actions_and_hold(doc: _Doc, raw: dict, views: list, sliders: set) -> tuple[tuple, tuple]:
+    actions = raw.get("actions") or []
+    if not isinstance(actions, list):
+        raise doc.error("actions", f"must be a list of actions among {', '.join(ACTIONS)}")
+    for i, name in enumerate(actions):
+        if name not in ACTIONS or actions.index(name) != i:
+            raise doc.error(f"actions[{i}]", f"unknown or repeated action {name!r} (allowed: {', '.join(ACTIONS)})")
+        missing = [s for s in ACTIONS[name] if s not in sliders]
+        if missing:
+            raise doc.error(f"actions[{i}]", f"{name!r} sets the slider(s) {', '.join(missing)}: add them")
+    if actions and "actions" not in views:
+        raise doc.error("views", "the lesson has actions: add the view 'actions'")
+    hold = raw.get("hold") or {}
+    if not isinstance(hold, dict):
+        raise doc.error("hold", "must be a mapping view: {gain: value}")
+    out = []
+    for view, gains in hold.items():
+        if view not in HOLDABLE or view not in views:
+            raise doc.error(f"hold.{view}", f"must be one of the lesson's views among {', '.join(HOLDABLE)}")
+        if not isinstance(gains, dict) or not gains:
+            raise doc.error(f"hold.{view}", "must be a mapping gain: value")
+        for g, v in gains.items():
+            if g not in HOLDABLE[view]:
+                raise doc.error(f"hold.{view}.{g}", f"{view} may hold {', '.join(HOLDABLE[view])}, not {g!r}")
+            _in_spec(doc, g, _number(doc, v, f"hold.{view}.{g}"), f"hold.{view}.{g}")
+        out.append((view, tuple((g, float(v)) for g, v in gains.items())))
+    return tuple(actions), tuple(out)
 
 
 def load_lessons(directory: Path = LESSONS_DIR) -> dict[str, Lesson]:

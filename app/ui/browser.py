@@ -8,7 +8,8 @@ Readiness is read from the page itself, never from a sleep:
 3. every plotly chart has finished drawing. An init script wraps the global `Plotly.react`
    (viser calls it for every figure update) to count calls in flight and finished renders per
    chart, which also gives bench/browser.py its "plot redrawn" event;
-4. every scene node the server sent has a mounted three.js object.
+4. every 3D scene node the server sent has a mounted three.js object (labels, HTML overlays
+   that re-mount as their text changes, aside).
 """
 from __future__ import annotations
 
@@ -287,9 +288,10 @@ def plots(page) -> list[dict]:
     return page.evaluate(_PLOTS_JS)
 
 
-def scene_nodes(page) -> list[str]:
-    """Names of the scene nodes the client holds (viser's scene tree)."""
-    return page.evaluate("() => window.__viserSceneTree ? Object.keys(window.__viserSceneTree.getState()) : []")
+def scene_node_types(page) -> dict[str, str]:
+    """The scene nodes the client holds (viser's scene tree): name → message type."""
+    return page.evaluate("""() => Object.fromEntries(Object.entries(window.__viserSceneTree ? window.__viserSceneTree.getState() : {})
+        .map(([k, v]) => [k, (v.message || {}).type || '']))""")
 
 
 _MESHES_ON_SCREEN_JS = r"""
@@ -351,21 +353,18 @@ def slider_labels(page) -> list[str]:
 
 def dismiss_notifications(page, timeout: float = 5.0) -> list[str]:
     """Close viser's toasts (e.g. "Software WebGL rendering detected") so that they hide nothing
-    on a screenshot; returns the texts of the toasts that were open."""
-    texts = page.evaluate(r"""() => Array.from(document.querySelectorAll(".mantine-Notification-root")).map((n) => {
-        const t = n.innerText.replace(/\s+/g, " ").trim();
-        n.querySelectorAll(".mantine-Notification-closeButton").forEach((b) => b.click());
-        return t; })""")
-    if texts:
-        page.wait_for_function("() => !document.querySelector('.mantine-Notification-root')", timeout=timeout * 1000)
-    return texts
-
-
-def gui_panel_box(page) -> dict | None:
-    """Bounding box of viser's control panel (the floating or docked GUI)."""
-    return page.evaluate(r"""() => {
-        const p = document.querySelector("[data-testid=floating-panel]") || document.querySelector(".mantine-AppShell-aside");
-        return p ? p.getBoundingClientRect().toJSON() : null; }""")
+    on a screenshot; returns the texts of the toasts seen. Toasts that keep coming back (or do
+    not close) within `timeout` are left on the page."""
+    seen: list[str] = []
+    t_end = time.monotonic() + timeout
+    while True:
+        texts = page.evaluate(r"""() => Array.from(document.querySelectorAll(".mantine-Notification-root")).map((n) => {
+            n.querySelectorAll(".mantine-Notification-closeButton").forEach((b) => b.click());
+            return n.innerText.replace(/\s+/g, " ").trim(); })""")
+        seen += [t for t in texts if t not in seen]
+        if not texts or time.monotonic() > t_end:
+            return seen
+        time.sleep(0.1)
 
 
 def screenshot_array(page, clip: dict | None = None) -> np.ndarray:
@@ -376,10 +375,14 @@ def screenshot_array(page, clip: dict | None = None) -> np.ndarray:
     return np.asarray(iio.imread(png))[..., :3]
 
 
-def drawn_fraction(img: np.ndarray, tol: int = 24) -> float:
-    """Fraction of pixels that differ from the image's dominant (background) colour by more than
-    `tol` in any channel."""
-    flat = img.reshape(-1, img.shape[-1]).astype(np.int16)
-    colours, counts = np.unique(flat, axis=0, return_counts=True)
-    bg = colours[counts.argmax()]
-    return float((np.abs(flat - bg).max(axis=1) > tol).mean())
+def background(img: np.ndarray) -> np.ndarray:
+    """The image's dominant colour (RGB)."""
+    colours, counts = np.unique(img.reshape(-1, img.shape[-1]), axis=0, return_counts=True)
+    return colours[counts.argmax()]
+
+
+def drawn_fraction(img: np.ndarray, bg: np.ndarray | None = None, tol: int = 24) -> float:
+    """Fraction of pixels that differ from the background colour `bg` (default: the image's
+    dominant colour) by more than `tol` in some channel."""
+    bg = background(img) if bg is None else bg
+    return float((np.abs(img.astype(np.int16) - np.asarray(bg, np.int16)).max(axis=-1) > tol).mean())

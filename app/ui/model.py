@@ -43,6 +43,10 @@ def experiment(lesson: Lesson, values: dict[str, float]) -> JointStep:
     sc = lesson.scenario
     params = dict(sc.fixed)
     params.update(values)
+    texts = {c.name: params.pop(c.name) for c in lesson.choices if c.name in params}
+    for name, value in texts.items():
+        if value not in lesson_choice(lesson, name).options:
+            raise ParamError(f"{name} = {value!r} is not offered: choose {', '.join(lesson_choice(lesson, name).options)}")
     for name, value in params.items():
         if name not in JOINT_STEP_PARAMS or (name != "r" and name not in _FIELDS):
             raise ParamError(f"unknown parameter {name!r}")
@@ -51,7 +55,12 @@ def experiment(lesson: Lesson, values: dict[str, float]) -> JointStep:
     r = params.pop("r", None)
     robot = load_robot(lesson.robot) if r is None else _geared(lesson.robot, k, float(r))
     return JointStep(robot=robot, joint=k, controller=sc.controller, duration=sc.duration,
-                     **{name: float(v) for name, v in params.items()})
+                     reference=sc.reference, target_pose=sc.target_pose,
+                     **{name: float(v) for name, v in params.items()}, **texts)
+
+
+def lesson_choice(lesson: Lesson, name: str):
+    return next(c for c in lesson.choices if c.name == name)
 
 
 @dataclass(frozen=True)
@@ -253,7 +262,11 @@ QUANTITY_GETTERS = {
     "final_error": _sim("final_error"),
     "abs_final_error": _sim("final_error", abs),
     "peak_voltage": _sim("peak_voltage"),
+    "eps_vel": lambda a, s: __import__("app.ui.figures_pd", fromlist=["eps_vel"]).eps_vel(a),
+    "ti_td_ratio": lambda a, s: (a.loop.Kp**2 / (a.loop.Ki * a.loop.Kd)) if a.loop.Ki > 0 and a.loop.Kd > 0 and a.loop.Kp > 0 else None,
 }
+# motor model and coupling quantities: app/ui/figures_joint.py, imported when first evaluated
+QUANTITY_GETTERS.update({n: (lambda n: lambda a, s: __import__("app.ui.figures_joint", fromlist=["QUANTITIES"]).QUANTITIES[n](a, s))(n) for n in ("reduction_ratio", "pole_ratio", "B_eff", "j_eff_spread", "coupling_peak")})  # noqa: E501
 
 
 def quantity(name: str, a: Analysis, s: Simulation | None) -> float | None:

@@ -321,6 +321,11 @@ class Session:
                     self._add_slider(spec)
                     if spec.name == "J_eff":
                         self._j_eff_md = gui.add_markdown("")
+            for choice in lesson.choices:
+                if choice.group not in groups:
+                    groups[choice.group] = gui.add_folder(choice.group)
+                with groups[choice.group]:
+                    self._add_choice(choice)
         plots = [v for v in lesson.views if v in PLOTS]
         top = gui.add_panel()
         top.dock_right()
@@ -347,7 +352,8 @@ class Session:
                 yield
 
         ctx = ViewContext(self.client, lesson, controls, plot_tab, on_camera=self._frame_camera,
-                          simulation_is_slow=lambda: self._sim_seconds > SLOW_SIMULATION_S)
+                          simulation_is_slow=lambda: self._sim_seconds > SLOW_SIMULATION_S,
+                          set_values=lambda values: self.set_values(lesson.id, values))
         # plots in the lesson's order (the first one alone on top), then the rest
         for name in plots + [v for v in lesson.views if v not in PLOTS]:
             self._views.append(VIEWS[name](ctx))
@@ -364,6 +370,33 @@ class Session:
         @self.guarded
         async def _(event) -> None:
             self.on_slider(lesson_id, spec, handle)
+
+    def _add_choice(self, choice) -> None:
+        """A dropdown for a text-valued experiment field (lessons.CHOICE_FIELDS)."""
+        handle = self.client.gui.add_dropdown(choice.label, options=choice.options, initial_value=choice.initial)
+        self._sliders[choice.name] = handle
+        lesson_id = self.lesson.id
+
+        @handle.on_update
+        @self.guarded
+        async def _(event) -> None:
+            if self.lesson is None or lesson_id != self.lesson.id or handle.value not in choice.options:
+                return
+            if self.values.get(choice.name) != handle.value:
+                self.values[choice.name] = handle.value
+                self.inbox.post_values(lesson_id, self.values)
+
+    def set_values(self, lesson_id: str, values: dict[str, float]) -> None:
+        """Move several sliders at once (a view's tuning action; SI values, clamped to the
+        sliders' ranges) and post one computation."""
+        if self.lesson is None or lesson_id != self.lesson.id:
+            return
+        for name, value in values.items():
+            spec = self.lesson.slider(name)
+            value = spec.clamp(value)
+            self.values[name] = value
+            self._sliders[name].value = round(value / spec.scale, 12)
+        self.inbox.post_values(lesson_id, self.values)
 
     def on_slider(self, lesson_id: str, spec: Slider, handle) -> None:
         """A slider moved (or a number was typed): clamp, remember, post the newest values."""

@@ -29,6 +29,7 @@ class ViewContext:
     plot_tab: Callable[[str], ContextManager]
     on_camera: Callable[[scene.ArmScene], None] = lambda arm: None
     simulation_is_slow: Callable[[], bool] = lambda: True
+    set_values: Callable[[dict], None] = lambda values: None   # move sliders (SI), recompute
 
 
 class View:
@@ -97,10 +98,12 @@ class RootLocusView(PlotView):
     def __init__(self, ctx: ViewContext, gain: str):
         self.gain = gain
         self.title = {"Kp": "Root locus · K_p", "Kd": "Root locus · K_d"}[gain]
+        self.hold = ctx.lesson.held(f"root_locus_{gain.lower()}")   # e.g. K_d = 0 (lesson `hold:`)
         super().__init__(ctx)
 
     def linear(self, a: Analysis) -> None:
-        self.show(figures.root_locus_spec(a, self.gain))
+        from app.ui.figures_pd import held_root_locus_spec
+        self.show(held_root_locus_spec(a, self.gain, self.hold) if self.hold else figures.root_locus_spec(a, self.gain))
 
 
 class BodeView(PlotView):
@@ -196,3 +199,9 @@ VIEWS: dict[str, Callable[[ViewContext], View]] = {
     "exercise": ExerciseView,
 }
 PLOTS = ("step_response", "root_locus_kp", "root_locus_kd", "bode")   # views that go in the plot area
+from app.ui import views_pid  # noqa: E402  (its views use View/PlotView above)
+VIEWS.update(views_pid.VIEWS); PLOTS += views_pid.PLOTS  # noqa: E702
+from app.ui import views_pd  # noqa: E402
+VIEWS.update(views_pd.VIEWS_PD); PLOTS += views_pd.PLOTS_PD  # noqa: E702
+from app.ui import views_joint  # noqa: E402  (motor models, J_eff and coupling; uses View/PlotView above)
+VIEWS.update(views_joint.VIEWS); PLOTS += views_joint.PLOTS  # noqa: E702

@@ -10,7 +10,6 @@ import math
 import re
 import time
 
-import numpy as np
 import pytest
 
 from app.lessons import load_lessons
@@ -96,8 +95,7 @@ def test_lesson_page(open_page, screenshot_dir, lesson):
 
     # --- the arm: in the scene tree, in view, and drawn
     if "arm" in lesson.views:
-        tree = page.evaluate("() => Object.fromEntries(Object.entries(window.__viserSceneTree.getState())"
-                             ".map(([k, v]) => [k, (v.message || {}).type || '']))")
+        tree = B.scene_node_types(page)
         meshes = [n for n, t in tree.items() if MESH_TYPES.fullmatch(t)]
         nq = load_robot(lesson.robot).nq
         assert len(meshes) >= nq, f"{len(meshes)} shapes in the scene for a {nq}-joint arm: {sorted(tree)}"
@@ -110,12 +108,9 @@ def test_lesson_page(open_page, screenshot_dir, lesson):
         assert seen >= ARM_MIN_IN_VIEW, f"the arm is out of the 3D view (camera?): box {box}, view {view}"
         assert area >= ARM_MIN_AREA * view["width"] * view["height"], f"the arm is a speck: box {box}, view {view}"
         whole = B.screenshot_array(page, clip=view)
-        flat = whole.reshape(-1, 3)
-        colours, counts = np.unique(flat, axis=0, return_counts=True)
-        bg = colours[counts.argmax()].astype(np.int16)
+        bg = B.background(whole)
         x0, y0 = int(vis["x"] - view["x"]), int(vis["y"] - view["y"])
-        crop = whole[y0:y0 + int(vis["height"]), x0:x0 + int(vis["width"])].astype(np.int16)
-        inked = float((np.abs(crop - bg).max(axis=-1) > 24).mean())
+        inked = B.drawn_fraction(whole[y0:y0 + int(vis["height"]), x0:x0 + int(vis["width"])], bg)
         assert inked >= ARM_MIN_INKED, f"the arm's box is {inked:.1%} drawn (background {bg.tolist()}): box {vis}"
 
     # --- the math: MathML elements with a size, no raw LaTeX anywhere on the page

@@ -20,14 +20,15 @@ FIRST = next(iter(LESSONS.values()))
 
 
 @pytest.mark.parametrize("args, says", [
-    (["--set", "Nope=1"], "unknown parameter 'Nope'; allowed: "),
+    (["--set", "Nope=1"], f"lesson {FIRST.id}: unknown parameter 'Nope'; allowed: "),
     (["--set", f"{FIRST.sliders[0].name}=1e9"], "out of range: allowed"),
     (["--set", f"{FIRST.sliders[0].name}=abc"], "must be a number"),
     (["--set", "Kp"], "expected NAME=VALUE"),
     (["--lesson", "no-such-lesson"], "unknown lesson 'no-such-lesson'; lessons: "),
 ])
 def test_shoot_refuses_bad_arguments(capsys, tmp_path, args, says):
-    assert main(["shoot", "--out", str(tmp_path), *args]) == 2
+    lesson = [] if "--lesson" in args else ["--lesson", FIRST.id]
+    assert main(["shoot", "--out", str(tmp_path), *lesson, *args]) == 2
     err = capsys.readouterr().err
     assert says in err and "Traceback" not in err, err
     assert not list(tmp_path.iterdir()), "nothing is written when the arguments are refused"

@@ -1,0 +1,82 @@
+"""Views of the actuated joint (course I.1): the motor models, their validity, J_eff along a
+motion, the parts of d_k and the gear-ratio sweep. Generic: they draw whatever joint, robot and
+motor the lesson's experiment has. Registered in app/ui/views.py (VIEWS, PLOTS)."""
+from __future__ import annotations
+
+from typing import Callable
+
+from app.ui import figures_joint as fj
+from app.ui.model import Analysis, Simulation
+from app.ui.views import PlotView, View, ViewContext
+
+
+class _LinearPlot(PlotView):
+    """A plot of the linear analysis alone (drawn at once)."""
+
+    build: Callable[[Analysis], dict]
+
+    def linear(self, a: Analysis) -> None:
+        self.show(type(self).build(a))
+
+
+class MotorSpeedStepView(_LinearPlot):
+    title = "Motor: full vs reduced"
+    build = staticmethod(fj.motor_speed_step_spec)
+
+
+class MotorBodeView(_LinearPlot):
+    title = "Motor Bode"
+    build = staticmethod(fj.motor_bode_spec)
+
+
+class GearSweepView(_LinearPlot):
+    title = "Gear ratio sweep"
+    build = staticmethod(fj.gear_sweep_spec)
+
+
+class _MotionPlot(PlotView):
+    """A plot of the simulated motion (drawn when the simulation is ready)."""
+
+    build: Callable[[Analysis, Simulation], dict]
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        self.show(type(self).build(a, s))
+
+
+class JEffMotionView(_MotionPlot):
+    title = "J_eff along the motion"
+    build = staticmethod(fj.j_eff_motion_spec)
+
+
+class DisturbancePartsView(_MotionPlot):
+    title = "Parts of d_k"
+    build = staticmethod(fj.disturbance_parts_spec)
+
+
+class MotorReadoutView(View):
+    """B_eff, the time constants, the poles and whether the reduced motor model holds."""
+
+    def __init__(self, ctx: ViewContext):
+        with ctx.controls():
+            self.folder = ctx.client.gui.add_folder("Motor model: does the reduction hold?")
+            with self.folder:
+                self.md = ctx.client.gui.add_markdown("…")
+
+    def linear(self, a: Analysis) -> None:
+        text = fj.motor_readout(a)
+        if self.md.content != text:
+            self.md.content = text
+
+    def remove(self) -> None:
+        self.folder.remove()
+
+
+VIEWS: dict[str, Callable[[ViewContext], View]] = {
+    "motor_speed_step": MotorSpeedStepView,
+    "motor_bode": MotorBodeView,
+    "motor_readout": MotorReadoutView,
+    "j_eff_motion": JEffMotionView,
+    "disturbance_parts": DisturbancePartsView,
+    "gear_sweep": GearSweepView,
+}
+PLOTS = ("motor_speed_step", "motor_bode", "j_eff_motion", "disturbance_parts", "gear_sweep")

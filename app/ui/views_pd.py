@@ -1,0 +1,251 @@
+"""Views of the PD law and of accuracy (course I.2.2), generic like app/ui/views.py:
+
+    structure_compare  the lesson's loop and the same gains with the derivative moved
+                       (error PD ↔ velocity feedback), simulated and predicted
+    pole_zero          poles and zeros of Θ/Θ* for both structures, −1/T_d marked
+    voltage            v(t) with ±v_max and the saturated intervals shaded
+    voltage_filter     v(t) with the derivative filter τ as set over the same run with τ = 0
+    routh              the Routh conditions of the characteristic polynomial, live
+    actions            buttons that set sliders by a named rule (app.lessons.ACTIONS)
+    error_vs_gain      ε_pos(K_p), ε_vel(K_p) of the course with simulated points
+    ramp_error         ε(t) on the ramp θ* = θ̇₁ t (param rate) with the course's ε_vel
+
+Extra simulations (the other structure, the run without the filter, the ramp) run in
+simulated(), in the session's worker thread, through one small cache shared by the views (the
+ramp is simulated once for error_vs_gain and ramp_error).
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+
+from app.analysis import linear
+from app.ui import figures_pd
+from app.ui.figures_pd import ERROR_STRUCTURES
+from app.ui.model import Analysis, Simulation, run_simulation, simulation, values_of
+from app.ui.views import PlotView, View, ViewContext
+
+
+# --- extra simulations ---------------------------------------------------------------------
+def _key(exp) -> tuple:
+    """A hashable identity of an experiment: the robot's name and actuators and every field."""
+    fields = tuple((f.name, getattr(exp, f.name)) for f in dataclasses.fields(exp) if f.name != "robot")
+    return exp.robot.name, exp.robot.actuators, fields
+
+
+@functools.lru_cache(maxsize=32)
+def _run(key: tuple, exp_box: tuple):
+    return run_simulation(exp_box[0])
+
+
+def extra_simulation(a: Analysis, **changes) -> Simulation:
+    """The analysed experiment with some fields changed (controller, tau, reference, …),
+    simulated here (cached: the same variant is simulated once)."""
+    exp = dataclasses.replace(a.exp, **changes)
+    res, q_before, metrics = _run(_key(exp), _Box(exp))
+    return simulation(a, res, q_before, metrics)
+
+
+class _Box(tuple):
+    """Carries the experiment past lru_cache without taking part in the key."""
+
+    def __new__(cls, exp):
+        return super().__new__(cls, (exp,))
+
+    def __hash__(self):
+        return 0
+
+    def __eq__(self, other):
+        return isinstance(other, _Box)
+
+
+# --- the two structures ----------------------------------------------------------------------
+class StructureCompareView(PlotView):
+    title = "PD vs velocity feedback"
+
+    def __init__(self, ctx: ViewContext):
+        super().__init__(ctx)
+        self._last: tuple[Simulation, Simulation] | None = None
+
+    def linear(self, a: Analysis) -> None:
+        if self._last is None:
+            self.show(figures_pd.structure_compare_spec(a, None, None))
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        other = figures_pd.counterpart_controller(a.exp.controller)
+        s_other = extra_simulation(a, controller=other)
+        self._last = (s, s_other)
+        self.show(figures_pd.structure_compare_spec(a, s, s_other))
+
+
+class PoleZeroView(PlotView):
+    title = "Poles & zeros"
+
+    def linear(self, a: Analysis) -> None:
+        self.show(figures_pd.pole_zero_spec(a))
+
+
+# --- voltage ---------------------------------------------------------------------------------
+class VoltageView(PlotView):
+    title = "Voltage"
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        self.show(figures_pd.voltage_spec(a, s))
+
+
+class FilterView(PlotView):
+    """The run as set (noise, τ) over the same run with τ = 0: what the filter saves."""
+
+    title = "Voltage · derivative filter"
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        if a.loop.structure in ERROR_STRUCTURES and a.exp.tau > 0:
+            plain = extra_simulation(a, tau=0.0)
+            self.show(figures_pd.voltage_spec(a, s, plain, "without filter (τ = 0)"))
+        else:
+            self.show(figures_pd.voltage_spec(a, s))
+
+
+# --- Routh readout -------------------------------------------------------------------------
+class RouthView(View):
+    def __init__(self, ctx: ViewContext):
+        with ctx.controls():
+            self.folder = ctx.client.gui.add_folder("Routh conditions (linear model)")
+            with self.folder:
+                self.md = ctx.client.gui.add_markdown("…")
+
+    def linear(self, a: Analysis) -> None:
+        text = figures_pd.routh_markdown(a)
+        if self.md.content != text:
+            self.md.content = text
+
+    def remove(self) -> None:
+        self.folder.remove()
+
+
+# --- actions: buttons that set sliders -----------------------------------------------------
+def _kd_for_critical_damping(a: Analysis) -> tuple[dict[str, float], str]:
+    loop = a.loop
+    if loop.Kp <= 0:
+        return {}, "ζ = 1 needs K_p > 0."
+    cd = linear.kd_for_critical_damping(a.actuator, loop.J_eff, loop.Kp)
+    if cd.clamped:
+        return {"Kd": 0.0}, "B_eff alone already overdamps the loop at this K_p: K_d = 0 (ζ > 1)."
+    return {"Kd": cd.value}, f"K_d = {cd.value:.4g} V·s/rad gives ζ = 1 at K_p = {loop.Kp:g} V/rad."
+
+
+# name → (button label, rule: analysis → (slider values, message)); app.lessons.ACTIONS names them
+ACTION_RULES = {
+    "kd_for_critical_damping": ("Set K_d for ζ = 1 (at this K_p)", _kd_for_critical_damping),
+}
+
+
+class ActionsView(View):
+    def __init__(self, ctx: ViewContext):
+        self._a: Analysis | None = None
+        self._set = ctx.set_values          # the session's slider path: the sliders move visibly
+        self.client = ctx.client
+        with ctx.controls():
+            self.folder = ctx.client.gui.add_folder("Actions")
+            with self.folder:
+                self.buttons = []
+                for name in ctx.lesson.actions:
+                    label, rule = ACTION_RULES[name]
+                    button = ctx.client.gui.add_button(label)
+                    button.on_click(self._handler(rule))
+                    self.buttons.append(button)
+
+    def _handler(self, rule):
+        def on_click(event) -> None:
+            if self._a is None:
+                return
+            values, message = rule(self._a)
+            if values:
+                self._set(values)
+            self.client.add_notification(title="Tuned", body=message, auto_close_seconds=5.0)
+        return on_click
+
+    def linear(self, a: Analysis) -> None:
+        self._a = a
+
+    def remove(self) -> None:
+        self.folder.remove()
+
+
+# --- accuracy ----------------------------------------------------------------------------------
+def _kp_range(ctx: ViewContext) -> tuple[float, float] | None:
+    s = next((s for s in ctx.lesson.sliders if s.name == "Kp"), None)
+    return None if s is None else (max(s.min, 1e-3), s.max)
+
+
+class ErrorVsGainView(PlotView):
+    """The course's ε_pos(K_p) (and ε_vel(K_p) on the ramp θ̇₁ = rate) at the other values as
+    set; every simulated run at this setting adds its final error as a point (no extra cost
+    when K_p moves: the runs are the page's own), the current one marked."""
+
+    title = "ε against K_p"
+    MAX_POINTS = 60
+
+    def __init__(self, ctx: ViewContext, ramp: bool = True):
+        super().__init__(ctx)
+        self._range = _kp_range(ctx)
+        self.ramp = ramp
+        self._setting: tuple | None = None
+        self.points_pos: dict[float, float] = {}
+        self.points_vel: dict[float, float] = {}
+
+    def _spec(self, a: Analysis, current=(None, None)) -> dict:
+        kp = a.loop.Kp
+        rng = self._range or (0.1 * kp, 10 * kp)
+        d0r = figures_pd.ramp_load(a, a.exp.rate) if self.ramp else None
+        return figures_pd.error_vs_gain_spec(a, rng, d0r, sorted(self.points_pos.items()),
+                                             sorted(self.points_vel.items()), current)
+
+    def _track(self, a: Analysis) -> None:
+        setting = tuple(sorted((k, v) for k, v in values_of(a).items() if k != "Kp"))
+        if setting != self._setting:
+            self._setting, self.points_pos, self.points_vel = setting, {}, {}
+
+    def linear(self, a: Analysis) -> None:
+        self._track(a)
+        self.show(self._spec(a))
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        self._track(a)
+        kp = a.loop.Kp
+        e_pos = _final_error(s) if a.exp.reference == "step" else None
+        e_vel = _final_error(extra_simulation(a, reference="ramp")) if self.ramp else None
+        for pts, e in ((self.points_pos, e_pos), (self.points_vel, e_vel)):
+            if e is not None and len(pts) < self.MAX_POINTS:
+                pts[kp] = e
+        self.show(self._spec(a, (e_pos, e_vel)))
+
+
+def _final_error(s: Simulation) -> float | None:
+    e = s.metrics.get("final_error") if s.metrics.get("stable", True) else None
+    return e if e is not None and math.isfinite(e) else None
+
+
+class RampErrorView(PlotView):
+    title = "Ramp error"
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        ramp = extra_simulation(a, reference="ramp")
+        d0 = 0.0 if a.exp.gravity_ff else figures_pd.ramp_load(a, a.exp.rate)
+        eps = linear.eps_vel(a.loop, d0, a.exp.rate)
+        self.show(figures_pd.tracking_error_spec(
+            a, ramp, eps, f"Tracking error on the ramp θ* = θ̇₁ t, θ̇₁ = {a.exp.rate:g} rad/s (motor side)"))
+
+
+VIEWS_PD = {
+    "structure_compare": StructureCompareView,
+    "pole_zero": PoleZeroView,
+    "voltage": VoltageView,
+    "voltage_filter": FilterView,
+    "routh": RouthView,
+    "actions": ActionsView,
+    "error_vs_gain": ErrorVsGainView,
+    "ramp_error": RampErrorView,
+}
+PLOTS_PD = ("structure_compare", "pole_zero", "voltage", "voltage_filter", "error_vs_gain", "ramp_error")

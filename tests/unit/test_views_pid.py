@@ -1,0 +1,238 @@
+"""The PID-forms, symmetric-optimum, anti-windup and state-space views: their numbers against
+hand-written formulas of course I.2.3–I.2.4 and independent computations."""
+from __future__ import annotations
+
+import math
+import textwrap
+from dataclasses import replace
+
+import numpy as np
+import plotly.graph_objects as go
+import pytest
+import scipy.linalg
+
+from app import experiments
+from app.control.pid_forms import PIDStandard
+from app.lessons import LessonError, load_lesson, load_lessons
+from app.params import ParamError
+from app.ui import figures, figures_pid, model
+
+LESSONS = load_lessons()
+
+
+def analysis(lesson_id: str, **values) -> model.Analysis:
+    le = LESSONS[lesson_id]
+    return model.analyse(model.experiment(le, {**le.initial_values(), **values}))
+
+
+def valid(spec: dict) -> None:
+    """plotly's own validation, and JSON without NaN."""
+    go.Figure(spec)
+    figures.to_json(spec)
+
+
+def hand_parallel(Kp, Ki, Kd, w):
+    return Kp + Ki / (1j * w) + Kd * 1j * w
+
+
+# --- the three forms ------------------------------------------------------------------------------
+def test_converted_forms_have_one_frequency_response():
+    a = analysis("pid", Kp=18.0, Ki=300.0, Kd=0.02)
+    f = figures_pid.pid_forms(a)
+    assert f.series is not None and f.refusal is None
+    w = figures_pid.forms_omega(f)
+    ref = hand_parallel(18.0, 300.0, 0.02, w)                  # the course's parallel form, by hand
+    for form in (f.parallel, f.standard, f.series):
+        np.testing.assert_allclose(figures_pid.frequency_response(form, w), ref, rtol=1e-9)
+    s = f.series                                               # and the series form written out
+    np.testing.assert_allclose(s.k / (s.Ti * 1j * w) * (1 + s.Ti * 1j * w) * (1 + s.Td * 1j * w), ref, rtol=1e-9)
+    spec = figures_pid.pid_forms_spec(a)
+    valid(spec)
+    mags = [t for t in spec["data"] if t["yaxis"] == "y"]
+    for t in mags[:3]:                                          # what is drawn: the same curve three times
+        np.testing.assert_allclose(t["y"], 20 * np.log10(np.abs(ref)), rtol=1e-9)
+
+
+def test_same_numbers_in_another_form_is_another_controller():
+    a = analysis("pid", Kp=18.0, Ki=300.0, Kd=0.02)
+    std = figures_pid.pid_forms(a).standard
+    w = figures_pid.forms_omega(figures_pid.pid_forms(a))
+    wrong = figures_pid.frequency_response(figures_pid.same_numbers(std), w)
+    k, Ti, Td = std.k, std.Ti, std.Td                           # k(1 + Td/Ti) + k/(Ti s) + k Td s
+    np.testing.assert_allclose(wrong, k * (1 + Td / Ti) + k / (Ti * 1j * w) + k * Td * 1j * w, rtol=1e-9)
+    right = hand_parallel(18.0, 300.0, 0.02, w)
+    assert np.max(np.abs(wrong / right - 1)) > 0.01             # they differ (here by T_d/T_i at mid band)
+    spec = figures_pid.pid_forms_spec(a)
+    red = [t for t in spec["data"] if t["name"].startswith("series with the standard's numbers") and t["yaxis"] == "y"]
+    np.testing.assert_allclose(red[0]["y"], 20 * np.log10(np.abs(wrong)), rtol=1e-9)
+
+
+def test_complex_zeros_have_no_series_form_and_the_page_says_why():
+    a = analysis("pid", Kp=5.0, Ki=300.0, Kd=0.1)               # T_i = 1/60 s < 4 T_d = 0.08 s
+    f = figures_pid.pid_forms(a)
+    assert f.series is None
+    with pytest.raises(ValueError) as info:
+        PIDStandard(k=5.0, Ti=5.0 / 300.0, Td=0.1 / 5.0).to_series()
+    assert f.refusal == str(info.value) and "complex" in f.refusal
+    text = figures_pid.pid_forms_table(a)
+    assert "does not exist" in text and f.refusal in text
+    spec = figures_pid.pid_forms_spec(a)
+    valid(spec)
+    assert any("no series form" in n["text"] for n in spec["layout"]["annotations"])
+    assert model.quantity("ti_td_ratio", a, None) == pytest.approx((5.0 / 300.0) / (0.1 / 5.0), rel=1e-12)
+
+
+def test_no_integral_no_standard_form():
+    a = analysis("pid", Ki=0.0)
+    f = figures_pid.pid_forms(a)
+    assert f.standard is None and f.series is None
+    valid(figures_pid.pid_forms_spec(a))
+    assert model.quantity("ti_td_ratio", a, None) is None
+
+
+# --- symmetric optimum ----------------------------------------------------------------------------
+@pytest.mark.parametrize("factor", [1.5, 2.0, 3.0])
+def test_symmetric_optimum_phase_margin(factor):
+    a0 = analysis("pid")
+    act, J = a0.actuator, a0.loop.J_eff
+    so = figures_pid.symmetric_optimum_of(a0, factor)
+    # the plant really is K_v/(s(1 + T_1 s)) with K_v = K_m/(R B_eff), T_1 = J_eff/B_eff
+    assert so.Kv == pytest.approx(act.Km / (act.R * act.B_eff), rel=1e-12)
+    assert so.T1 == pytest.approx(J / act.B_eff, rel=1e-12)
+    from app.analysis import linear
+    s = 1j * np.array([1.0, 30.0, 400.0])
+    P = linear.plant(a0.loop)
+    np.testing.assert_allclose(np.polyval(P.num[0][0], s) / np.polyval(P.den[0][0], s),
+                               so.Kv / (s * (1 + so.T1 * s)), rtol=1e-12)
+    a = analysis("pid", Kp=so.parallel.Kp, Ki=so.parallel.Ki, Kd=0.0)
+    expected = math.degrees(math.atan((factor**2 - 1) / (2 * factor)))
+    assert so.pm_deg == pytest.approx(expected, rel=1e-12)
+    assert a.bode.pm == pytest.approx(expected, rel=1e-6)
+    assert a.bode.wcp == pytest.approx(1 / (factor * so.T1), rel=1e-6)
+    assert model.quantity("phase_margin", a, None) == pytest.approx(expected, rel=1e-6)
+
+
+def test_symmetric_optimum_meets_the_lesson_exercise():
+    le = LESSONS["pid"]
+    so = figures_pid.symmetric_optimum_of(analysis("pid"), 2.0)
+    ex = next(e for e in le.exercises if e.check.quantity == "phase_margin")
+    kp_step, ki_step = le.slider("Kp").step, le.slider("Ki").step
+    Kp, Ki = round(so.parallel.Kp / kp_step) * kp_step, round(so.parallel.Ki / ki_step) * ki_step
+    assert ex.check.passes(model.quantity("phase_margin", analysis("pid", Kp=Kp, Ki=Ki, Kd=0.0), None))
+
+
+# --- anti-windup ------------------------------------------------------------------------------------
+def test_antiwindup_runs_are_the_experiments_own():
+    so = figures_pid.symmetric_optimum_of(analysis("pid"), 2.0)
+    a = analysis("pid", Kp=so.parallel.Kp, Ki=so.parallel.Ki, Kd=0.0, step=30.0)
+    runs = {kind: model.simulation(a, *model.run_simulation(replace(a.exp, antiwindup=kind)))
+            for kind in experiments.ANTIWINDUP}
+    spec = figures_pid.antiwindup_spec(a, runs)
+    valid(spec)
+    for kind in ("clamp", "backcalc"):                         # independent path: run_joint_step
+        direct = experiments.run_joint_step(replace(a.exp, antiwindup=kind)).metrics
+        assert runs[kind].metrics["overshoot_pct"] == pytest.approx(direct["overshoot_pct"], rel=1e-9)
+        name = next(t["name"] for t in spec["data"] if t.get("legendgroup") == kind)
+        assert f"overshoot {direct['overshoot_pct']:.1f} %" in name
+    # windup: without anti-windup the integrator ruins the step (overshoot or no settling at all)
+    none = runs["none"].metrics
+    assert not none["stable"] or none["overshoot_pct"] > 3 * runs["clamp"].metrics["overshoot_pct"]
+    assert runs["clamp"].metrics["overshoot_pct"] < 10
+
+
+def test_choice_reaches_the_experiment_and_is_validated(tmp_path):
+    le = LESSONS["pid"]
+    assert le.initial_values()["antiwindup"] == "none"
+    assert model.experiment(le, {**le.initial_values(), "antiwindup": "clamp"}).antiwindup == "clamp"
+    with pytest.raises(ParamError):
+        model.experiment(le, {**le.initial_values(), "antiwindup": "magic"})
+    text = le.source.read_text(encoding="utf-8").replace("options: [none, clamp, backcalc]",
+                                                         "options: [none, clamp, wishful]")
+    path = tmp_path / "pid.md"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(LessonError) as info:
+        load_lesson(path)
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if "wishful" in s)
+    assert f"pid.md:{line}: field 'choices[0].options[2]'" in str(info.value)
+
+
+# --- state-space designs -------------------------------------------------------------------------------
+def hand_model(a: model.Analysis):
+    act, J = a.actuator, a.loop.J_eff
+    A = np.array([[0.0, 1.0], [0.0, -act.B_eff / J]])
+    B = np.array([[0.0], [act.Km / (act.R * J)]])
+    return A, B
+
+
+def sorted_c(z):
+    return np.sort_complex(np.asarray(z, dtype=complex))
+
+
+@pytest.mark.parametrize("values", [{}, {"wn_des": 120.0, "zeta_des": 1.0, "obs_factor": 2.0, "Q_omega": 1.0}])
+def test_pole_map_is_eig_of_the_designed_loops(values):
+    a = analysis("state-space", **values)
+    ds = figures_pid.designs(a)
+    A, B = hand_model(a)
+    # compared as characteristic polynomials: a double pole (ζ = 1) is only known to √ε
+    for kind, d in ds.items():
+        np.testing.assert_allclose(np.real(np.poly(d.poles)), np.poly(A - B @ d.K[None, :]), rtol=1e-9)
+    wn, zeta = a.exp.wn_des, a.exp.zeta_des
+    np.testing.assert_allclose(np.real(np.poly(ds["state_feedback"].poles)), [1.0, 2 * zeta * wn, wn**2], rtol=1e-9)
+    # LQR: K = R⁻¹ Bᵀ P with P from the Riccati equation (scipy, independent of python-control)
+    Q, R = np.diag([a.exp.Q_theta, a.exp.Q_omega]), np.array([[a.exp.R_u]])
+    P = scipy.linalg.solve_continuous_are(A, B, Q, R)
+    np.testing.assert_allclose(ds["lqr"].K, (np.linalg.solve(R, B.T @ P)).ravel(), rtol=1e-6)
+    # observer: the poles of the discrete error dynamics, brought back by s = ln z / T, are the
+    # asked ones, obs_factor × the controller's (a double pole split by 5 %, as the experiment does)
+    obs = ds["observer"].observer_poles
+    asked = a.exp.obs_factor * np.roots(np.poly(A - B @ ds["observer"].K[None, :])).astype(complex)
+    if len(set(np.round(a.exp.obs_factor * ds["observer"].poles, 9))) < 2:
+        asked = a.exp.obs_factor * ds["observer"].poles * np.array([1.0, 1.05])
+    np.testing.assert_allclose(obs, sorted_c(asked), rtol=1e-6)
+    T = a.exp.period                                           # the same by an independent ZOH
+    Ad = scipy.linalg.expm(A * T)
+    ctrl = experiments.make_joint_controller(*experiments.resolve(ds["observer"].exp))
+    np.testing.assert_allclose(ctrl.Ad[0], Ad, rtol=1e-9, atol=1e-12)
+    z = np.linalg.eigvals(Ad - np.outer(ctrl.L[0], [1.0, 0.0]))
+    np.testing.assert_allclose(sorted_c(np.exp(obs * T)), sorted_c(z), rtol=1e-9)
+    spec = figures_pid.pole_map_spec(ds)
+    valid(spec)
+    drawn = sorted_c(np.concatenate([np.asarray(t["x"]) + 1j * np.asarray(t["y"]) for t in spec["data"]]))
+    allp = sorted_c(np.concatenate([d.poles for d in ds.values()] + [obs]))
+    np.testing.assert_allclose(drawn, allp, rtol=1e-12)
+
+
+def test_lqr_lesson_zeta_is_the_lqr_design():
+    a = analysis("state-space", Q_theta=5000.0)
+    p = figures_pid.designs(a)["lqr"].poles
+    z = -p.real / np.abs(p)
+    assert model.quantity("zeta", a, None) == pytest.approx(float(z[0]), rel=1e-9)
+    assert z[0] > 1 / math.sqrt(2)                              # the LQR's damping floor with Q_ω = 0
+
+
+def test_state_space_comparison_runs_each_design():
+    a = analysis("state-space")
+    s = model.simulate(a)
+    ds = figures_pid.designs(a)
+    runs = {k: s if k == a.exp.controller else model.simulation(a, *model.run_simulation(d.exp)) for k, d in ds.items()}
+    spec = figures_pid.state_space_spec(a, ds, runs)
+    valid(spec)
+    for kind, r in runs.items():
+        assert r.metrics["stable"]
+        direct = experiments.run_joint_step(ds[kind].exp).metrics
+        assert r.metrics["final_error"] == pytest.approx(direct["final_error"], rel=1e-9, abs=1e-12)
+
+
+def test_same_numbers_gap_is_what_the_figure_says():
+    a = analysis("pid", Kp=12.0, Ki=400.0, Kd=0.07)
+    f = figures_pid.pid_forms(a)
+    w = figures_pid.forms_omega(f)
+    k, Ti, Td = f.standard.k, f.standard.Ti, f.standard.Td
+    D = k * (1 + 1 / (Ti * 1j * w) + Td * 1j * w)
+    W = k / (Ti * 1j * w) * (1 + Ti * 1j * w) * (1 + Td * 1j * w)
+    gap_db, gap_deg = figures_pid.same_numbers_gap(f.standard, w)
+    assert gap_db == pytest.approx(np.max(np.abs(20 * np.log10(np.abs(W / D)))), rel=1e-9)
+    assert gap_deg == pytest.approx(np.max(np.abs(np.degrees(np.angle(W / D)))), rel=1e-9)
+    assert gap_db > 1.0                                         # visible: T_d/T_i ≈ 0.19 at these gains
+    spec = figures_pid.pid_forms_spec(a)
+    assert any(figures.fmt(gap_db) + " dB" in n["text"] for n in spec["layout"]["annotations"])
