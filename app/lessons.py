@@ -39,7 +39,7 @@ from app.experiments import ANTIWINDUP, CONTROLLERS, JOINT_STEP_PARAMS, REFERENC
 # The views a lesson may ask for; app/ui/views.py implements exactly these (a unit test checks).
 VIEW_NAMES = ("arm", "step_response", "root_locus_kp", "root_locus_kd", "bode", "readout", "exercise")
 VIEW_NAMES += ("pid_forms", "antiwindup_compare", "symmetric_optimum", "state_space_compare", "pole_map")
-VIEW_NAMES += ("motor_speed_step", "motor_bode", "motor_readout", "j_eff_motion", "disturbance_parts", "gear_sweep")
+VIEW_NAMES += ("motor_speed_step", "motor_bode", "motor_diagram", "motor_readout", "j_eff_motion", "disturbance_parts", "gear_sweep")
 VIEW_NAMES += ("structure_compare", "pole_zero", "voltage", "voltage_filter", "routh", "actions", "error_vs_gain", "ramp_error")
 
 # Buttons a lesson may offer (`actions:`, shown by the view "actions"), each with the sliders it
@@ -70,7 +70,7 @@ QUANTITIES: dict[str, tuple[str, str, str]] = {
     "pole_ratio": ("|mechanical pole| / |electrical pole| of the motor with its load", "", "linear"),
     "B_eff": ("B_eff = B_m + K_b K_m / R", "N·m·s/rad", "linear"),
     "j_eff_spread": ("spread of J_eff(q), (max − min)/mean, over the joint ranges", "", "linear"),
-    "coupling_peak": ("largest |Σ_{j≠k} d_kj q̈_j| along the simulated motion", "N·m", "sim"),
+    "coupling_peak": ("peak of the coupling part Σ d_kj q̈_j (j ≠ k) along the motion", "N·m", "sim"),
     "ti_td_ratio": ("T_i/T_d of the PID in standard form (a series form needs ≥ 4)", "", "linear"),
 }
 

@@ -89,7 +89,9 @@ class Robot:
 
     def with_actuators(self, actuators: Sequence[Actuator]) -> Robot:
         """The same links with other motors (e.g. a lesson's slider on r or K_m)."""
-        return replace(self, actuators=tuple(actuators))
+        other = replace(self, actuators=tuple(actuators))
+        object.__setattr__(other, "_j_eff_cache", self._j_eff_cache)  # same links, same d_kk range
+        return other
 
     # --- dynamics of the links: D(q) q̈ + C(q, q̇) q̇ + g(q) = τ ---------------------------
     def _data(self) -> pin.Data:
@@ -130,30 +132,37 @@ class Robot:
         """J_eff of joint k over the joint limits of all joints (d_kk depends on the others).
 
         Deterministic: fixed-seed uniform samples, then the extreme samples refined by a bounded
-        local search, so `worst` is the true worst case near the best sample. Cached per (k, n).
+        local search, so `worst` is the true worst case near the best sample. The search is on
+        the links' d_kk alone, cached per (k, n) and shared with every robot made from this one
+        by with_actuators (J_eff = J_m + r² d_kk has the same extremes whatever the motor).
         """
         key = (k, n_samples)
         if key not in self._j_eff_cache:
-            self._j_eff_cache[key] = self._sample_j_eff(k, n_samples)
-        return self._j_eff_cache[key]
+            self._j_eff_cache[key] = self._sample_dkk(k, n_samples)
+        d_mean, d_max, d_min, q_worst = self._j_eff_cache[key]
+        a = self.actuators[k]
+        return JEffRange(mean=a.Jm + a.r**2 * d_mean, worst=a.Jm + a.r**2 * d_max,
+                         min=a.Jm + a.r**2 * d_min, q_worst=q_worst)
 
-    def _sample_j_eff(self, k: int, n_samples: int) -> JEffRange:
+    def _dkk(self, k: int, q: np.ndarray) -> float:
+        return float(self.mass_matrix(q)[k, k])
+
+    def _sample_dkk(self, k: int, n_samples: int) -> tuple[float, float, float, np.ndarray]:
         lo, hi = self.q_lower, self.q_upper
         Q = lo + (hi - lo) * np.random.default_rng(0).random((n_samples, self.nq))
-        J = np.array([self.j_eff(k, q) for q in Q])
-        worst, q_worst = self._refine(k, 1.0, Q[J.argmax()])
-        least, _ = self._refine(k, -1.0, Q[J.argmin()])
+        d = np.array([self._dkk(k, q) for q in Q])
+        d_max, q_worst = self._refine(k, 1.0, Q[d.argmax()])
+        d_min, _ = self._refine(k, -1.0, Q[d.argmin()])
         # clip: the mean of equal samples (a constant d_kk) may round one ulp past them
-        return JEffRange(mean=float(np.clip(J.mean(), least, worst)), worst=worst, min=least,
-                         q_worst=q_worst)
+        return float(np.clip(d.mean(), d_min, d_max)), d_max, d_min, q_worst
 
     def _refine(self, k: int, sign: float, q0: np.ndarray) -> tuple[float, np.ndarray]:
-        """Local search from q0 for the largest (sign = 1) or smallest (−1) J_eff in the box."""
-        res = minimize(lambda q: -sign * self.j_eff(k, q), q0, method="L-BFGS-B",
+        """Local search from q0 for the largest (sign = 1) or smallest (−1) d_kk in the box."""
+        res = minimize(lambda q: -sign * self._dkk(k, q), q0, method="L-BFGS-B",
                        bounds=list(zip(self.q_lower, self.q_upper)))
-        q = (res.x if sign * self.j_eff(k, res.x) > sign * self.j_eff(k, q0) else q0).copy()
+        q = (res.x if sign * self._dkk(k, res.x) > sign * self._dkk(k, q0) else q0).copy()
         q.flags.writeable = False
-        return self.j_eff(k, q), q
+        return self._dkk(k, q), q
 
     # --- kinematics --------------------------------------------------------------------------
     def fk(self, q: np.ndarray) -> list[tuple[str, np.ndarray]]:

@@ -126,6 +126,9 @@ _PLOTS_JS = r"""
   return {
     title,
     renders: gd.__armlabRenders || 0,
+    // what is drawn besides traces (a block diagram is shapes and annotations only)
+    shapes: gd.querySelectorAll(".shapelayer path").length,
+    annotations: gd.querySelectorAll(".annotation").length,
     traces: (gd._fullData || []).map((t) => ({
       type: t.type, name: t.name || "", visible: t.visible,
       x: arr(t.x), y: arr(t.y), z: t.z ? Array.from(t.z, (row) => arr(row)) : null,
@@ -284,7 +287,8 @@ def status_run(page) -> int | None:
 
 
 def plots(page) -> list[dict]:
-    """Every chart on the page: {title, renders, traces: [{type, name, visible, x, y, z}]}."""
+    """Every chart on the page: {title, renders, shapes, annotations (drawn SVG elements),
+    traces: [{type, name, visible, x, y, z}]}."""
     return page.evaluate(_PLOTS_JS)
 
 

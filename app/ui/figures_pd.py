@@ -13,6 +13,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -48,9 +49,22 @@ def counterpart_loop(loop: linear.JointLoop, tau: float) -> linear.JointLoop:
 
 def prediction(a: Analysis, loop: linear.JointLoop) -> np.ndarray:
     """θ(t) − θ*(0⁻) of `loop` on the analysis' times, as model.analyse predicts its own loop:
-    step·y_F(t) − ε_pos (ε_pos does not depend on where the derivative acts)."""
-    eps = linear.eps_pos(loop, 0.0 if a.exp.gravity_ff else a.d0) or 0.0
-    return a.exp.step * model.step_response(linear.closed_loop_reference(loop), a.t) - eps
+    step·y_F(t) − ε_pos (ε_pos does not depend on where the derivative acts). The analysed
+    loop's own is a.theta; the other is computed once per setting (linear() and simulated()
+    both draw it)."""
+    if loop == a.loop:
+        return a.theta
+    d0 = 0.0 if a.exp.gravity_ff else a.d0
+    return _prediction(loop, float(a.exp.step), d0, float(a.t[-1]), int(a.t.size))
+
+
+@functools.lru_cache(maxsize=64)
+def _prediction(loop: linear.JointLoop, step: float, d0: float, t_end: float, n: int) -> np.ndarray:
+    t = np.linspace(0.0, t_end, n)
+    eps = linear.eps_pos(loop, d0) or 0.0
+    y = step * model.step_response(linear.closed_loop_reference(loop), t) - eps
+    y.setflags(write=False)
+    return y
 
 
 def zero_of_pd(loop: linear.JointLoop) -> float | None:
@@ -79,8 +93,10 @@ def structure_compare_spec(a: Analysis, s: Simulation | None, s_other: Simulatio
                          "y": np.array([0.0, exp.step, exp.step]), "mode": "lines", "name": "reference θ*",
                          "line": {"color": GREY, "width": 1.5, "dash": "dot"}, "xaxis": "x", "yaxis": "y"}]
     notes: list[dict] = []
-    for loop, sim in ((here, s), (other, s_other)):
+    pairs = sorted(((here, s), (other, s_other)), key=lambda p: p[0].structure in ERROR_STRUCTURES)
+    for loop, sim in pairs:          # velocity feedback first and wider: the PD stays visible on it
         name, colour = STRUCTURE_NAME[loop.structure], STRUCTURE_COLOUR[loop.structure]
+        width = 2.0 if loop.structure in ERROR_STRUCTURES else 3.6
         if linear.is_stable(loop):
             tp, yp, _ = _bounded(a.t, prediction(a, loop), bound)
             tp, yp = _thin(tp, yp)
@@ -94,11 +110,13 @@ def structure_compare_spec(a: Analysis, s: Simulation | None, s_other: Simulatio
         ts, ys = _thin(ts, ys)
         tv, vs = _thin(sim.t, sim.v)
         data.append({"type": "scatter", "x": ts, "y": ys, "mode": "lines", "name": f"{name} · simulated",
-                     "line": {"color": colour, "width": 2.6}, "xaxis": "x", "yaxis": "y"})
+                     "line": {"color": colour, "width": width}, "xaxis": "x", "yaxis": "y"})
         data.append({"type": "scatter", "x": tv, "y": vs, "mode": "lines", "name": f"v, {name}",
-                     "showlegend": False, "line": {"color": colour, "width": 1.6}, "xaxis": "x2", "yaxis": "y2"})
+                     "showlegend": False, "line": {"color": colour, "width": 0.6 * width}, "xaxis": "x2", "yaxis": "y2"})
         if not sim.metrics.get("stable", True):
             notes.append(_note(f"{name}, simulated: UNSTABLE", y=0.98 - 0.08 * len(notes)))
+    peaks = [float(np.max(np.abs(x.v))) for x in (s, s_other) if x is not None and len(x.t)]
+    v_top = 1.25 * min(act.v_max, max(peaks + [0.05 * act.v_max]))
     z = zero_of_pd(pd_and_tacho(a)[0])
     ztext = "zero of F_PD: none (K_d = 0)" if z is None else f"zero of F_PD at {fmt(z, unit='rad/s')}"
     notes.append(_note(ztext, y=0.03, color=ORANGE))
@@ -110,7 +128,7 @@ def structure_compare_spec(a: Analysis, s: Simulation | None, s_other: Simulatio
         "xaxis": _axis("", anchor="y", matches="x2", showticklabels=False, range=[0, exp.duration]),
         "yaxis": _axis("θ − θ*(0⁻) [rad]", domain=[0.38, 1.0]),
         "xaxis2": _axis("t [s]", anchor="y2", range=[0, exp.duration]),
-        "yaxis2": _axis("v [V]", domain=[0.0, 0.27], range=[-1.25 * act.v_max, 1.25 * act.v_max], nticks=5),
+        "yaxis2": _axis("v [V]", domain=[0.0, 0.27], range=[-v_top, v_top], nticks=5),
         "shapes": shapes, "annotations": notes,
         "legend": {"orientation": "h", "x": 0, "y": 1.0, "yanchor": "bottom", "font": {"size": 11}},
         "margin": {"l": 62, "r": 16, "t": 92, "b": 46},
@@ -280,8 +298,18 @@ def voltage_spec(a: Analysis, s: Simulation | None, s_plain: Simulation | None =
         if s_plain is not None and len(s_plain.t):
             notes.append(_note(f"rms v: {fmt(_rms(s.v))} V ({_filter_text(exp.tau)}) vs {fmt(_rms(s_plain.v))} V "
                                f"({plain_label})", y=0.98, color="#222", x=0.01, xanchor="left"))
-    peak = max([act.v_max] + [float(np.max(np.abs(x.v))) for x in (s, s_plain) if x is not None and len(x.t)])
-    top = 1.15 * min(peak, 3 * act.v_max)
+    runs_v = [np.abs(x.v) for x in (s, s_plain) if x is not None and len(x.t)]
+    if s_plain is not None and runs_v:
+        # the filter's story is the noise: scale on the bulk of the samples, the kick may leave
+        typical = max(float(np.percentile(v, 99.0)) for v in runs_v)
+        peak = max(float(np.max(v)) for v in runs_v)
+        top = 1.3 * max(typical, 1e-3 * act.v_max)
+        if peak > top:
+            notes.append(_note(f"peak {fmt(peak)} V off scale (the derivative kick)", y=0.02, color=GREY))
+            notes[-1]["yanchor"] = "bottom"
+        top = min(top, 1.15 * act.v_max)
+    else:
+        top = 1.15 * act.v_max
     layout = {"title": "Armature voltage" + (" with and without the derivative filter" if s_plain else ""),
               "xaxis": _axis("t [s]", range=[0, exp.duration]), "yaxis": _axis("v [V]", range=[-top, top]),
               "shapes": shapes, "annotations": notes, "margin": {"l": 62, "r": 16, "t": 70, "b": 46}}
@@ -352,9 +380,14 @@ def error_vs_gain_spec(a: Analysis, kp_range: tuple[float, float], d0_ramp: floa
     ys = ys[np.isfinite(ys)]
     lo = min(0.0, float(ys.min())) if ys.size else 0.0
     hi = float(ys.max()) if ys.size else 1.0
+    if ys.size and ys.min() > 0:      # both errors fall like 1/K_p: straight lines on log-log axes
+        yaxis = _axis("ε at the end [rad, motor side] (log)", type="log",
+                      range=[math.log10(ys.min()) - 0.15, math.log10(ys.max()) + 0.15])
+    else:
+        yaxis = _axis("ε at the end [rad, motor side]", range=[lo - 0.05 * (hi - lo), 1.08 * hi])
     layout = {"title": f"Steady errors against K_p (K_d = {fmt(loop.Kd)}, d₀ = {fmt(d0)} N·m)",
-              "xaxis": _axis("K_p [V/rad]", type="log"),
-              "yaxis": _axis("ε = θ* − θ at rest [rad, motor side]", range=[lo - 0.05 * (hi - lo), 1.08 * hi]),
+              "xaxis": _axis("K_p [V/rad] (log)", type="log"),
+              "yaxis": yaxis,
               "shapes": shapes, "margin": {"l": 70, "r": 16, "t": 92, "b": 46},
               "legend": {"orientation": "h", "x": 0, "y": 1.0, "yanchor": "bottom", "font": {"size": 11}}}
     return _spec(data, layout)

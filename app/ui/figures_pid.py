@@ -13,9 +13,9 @@ from app import experiments
 from app.analysis import linear
 from app.control.pid_forms import PIDParallel, PIDSeries, PIDStandard, symmetric_optimum
 from app.ui.figures import BLUE, GREEN, GREY, ORANGE, RED, _axis, _bounded, _complex, _note, _spec, _thin, fmt
+from app.ui import model
 from app.ui.model import Analysis, Simulation
 
-PURPLE = "#7048e8"
 
 
 # --- the three PID forms -----------------------------------------------------------------------
@@ -254,17 +254,27 @@ class Design:
     K = [K₁, K₂], eig(A − B K) and, for the observer, its poles mapped back to s = ln(z)/T."""
 
     kind: str
-    exp: experiments.JointStep
+    exp: experiments.JointStep          # resolved
+    loops: tuple                        # every joint's linear.JointLoop under this design
     K: np.ndarray
     poles: np.ndarray
     observer_poles: np.ndarray | None
 
 
 def designs(a: Analysis) -> dict[str, Design]:
-    """The three designs (pole placement, observer, LQR) at the page's slider values."""
+    """The three designs (pole placement, observer, LQR) at the page's slider values. The
+    lesson's own design is the analysis's; placement and observer share their gains K."""
     out = {}
+    resolved: dict[str, tuple] = {a.exp.controller: (a.exp, list(a.loops))}
     for kind in experiments.STATE_SPACE:
-        exp, loops = experiments.resolve(replace(a.exp, controller=kind))
+        twin = {"state_feedback": "observer", "observer": "state_feedback"}.get(kind)
+        if kind in resolved:
+            exp, loops = resolved[kind]
+        elif twin in resolved:
+            exp, loops = replace(resolved[twin][0], controller=kind), resolved[twin][1]
+        else:
+            exp, loops = experiments.resolve(replace(a.exp, controller=kind))
+        resolved[kind] = (exp, loops)
         k = exp.joint
         K = np.array([loops[k].Kp, loops[k].Kd])
         obs = None
@@ -272,8 +282,15 @@ def designs(a: Analysis) -> dict[str, Design]:
             ctrl = experiments.make_joint_controller(exp, loops)
             z = np.linalg.eigvals(ctrl.Ad[k] - np.outer(ctrl.L[k], ctrl.Cd[k]))
             obs = np.sort_complex(np.log(z.astype(complex)) / exp.period)
-        out[kind] = Design(kind, exp, K, linear.closed_loop_poles(loops[k]), obs)
+        out[kind] = Design(kind, exp, tuple(loops), K, linear.closed_loop_poles(loops[k]), obs)
     return out
+
+
+def simulate_resolved(a: Analysis, exp: experiments.JointStep, loops) -> Simulation:
+    """The simulated robot for an already resolved experiment and its loops (no second
+    resolve), drawn like the page's own simulation (model.simulation)."""
+    res, q_before = experiments.simulate(exp, list(loops))
+    return model.simulation(a, res, q_before, experiments.metrics(exp, res, q_before))
 
 
 def _zw(p: np.ndarray) -> str:

@@ -34,6 +34,11 @@ class GearSweepView(_LinearPlot):
     build = staticmethod(fj.gear_sweep_spec)
 
 
+class MotorDiagramView(_LinearPlot):
+    title = "Motor diagram"
+    build = staticmethod(fj.motor_diagram_spec)
+
+
 class _MotionPlot(PlotView):
     """A plot of the simulated motion (drawn when the simulation is ready)."""
 
@@ -75,8 +80,9 @@ VIEWS: dict[str, Callable[[ViewContext], View]] = {
     "motor_speed_step": MotorSpeedStepView,
     "motor_bode": MotorBodeView,
     "motor_readout": MotorReadoutView,
+    "motor_diagram": MotorDiagramView,
     "j_eff_motion": JEffMotionView,
     "disturbance_parts": DisturbancePartsView,
     "gear_sweep": GearSweepView,
 }
-PLOTS = ("motor_speed_step", "motor_bode", "j_eff_motion", "disturbance_parts", "gear_sweep")
+PLOTS = ("motor_speed_step", "motor_bode", "motor_diagram", "j_eff_motion", "disturbance_parts", "gear_sweep")

@@ -232,8 +232,7 @@ class RampErrorView(PlotView):
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         ramp = extra_simulation(a, reference="ramp")
-        d0 = 0.0 if a.exp.gravity_ff else figures_pd.ramp_load(a, a.exp.rate)
-        eps = linear.eps_vel(a.loop, d0, a.exp.rate)
+        eps = figures_pd.eps_vel(a)
         self.show(figures_pd.tracking_error_spec(
             a, ramp, eps, f"Tracking error on the ramp θ* = θ̇₁ t, θ̇₁ = {a.exp.rate:g} rad/s (motor side)"))
 

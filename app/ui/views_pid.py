@@ -16,9 +16,33 @@ import functools
 from dataclasses import replace
 
 from app.experiments import ANTIWINDUP, STATE_SPACE
-from app.ui import figures_pid, model
-from app.ui.model import Analysis, Simulation
-from app.ui.views import PlotView, View, ViewContext
+
+
+def _needs(controllers: tuple[str, ...], view: str):
+    """A view factory that refuses a lesson without the controller it needs. The class is looked
+    up when called: VIEWS exists before app.ui.views is imported, so that either module may be
+    imported first (app.ui.views imports this one at its end)."""
+    def make(ctx):
+        if ctx.lesson.scenario.controller not in controllers:
+            raise ValueError(f"view {view} needs a controller among {', '.join(controllers)}, "
+                             f"not {ctx.lesson.scenario.controller!r}")
+        return globals()[view](ctx)
+    return make
+
+
+PID = ("pid", "pid_error")
+VIEWS = {
+    "pid_forms": _needs(PID, "PidFormsView"),
+    "antiwindup_compare": _needs(PID, "AntiwindupView"),
+    "symmetric_optimum": _needs(PID, "SymmetricOptimumView"),
+    "state_space_compare": _needs(STATE_SPACE, "StateSpaceCompareView"),
+    "pole_map": _needs(STATE_SPACE, "PoleMapView"),
+}
+PLOTS = ("pid_forms", "antiwindup_compare", "state_space_compare", "pole_map")
+
+from app.ui import figures_pid  # noqa: E402
+from app.ui.model import Analysis, Simulation  # noqa: E402
+from app.ui.views import PlotView, View, ViewContext  # noqa: E402
 
 
 class PidFormsView(PlotView):
@@ -43,9 +67,9 @@ class PidFormsView(PlotView):
 
 
 def _run(a: Analysis, **changes) -> Simulation:
-    """The analysed experiment simulated again with some fields changed (same slider values)."""
-    exp = replace(a.exp, **changes)
-    return model.simulation(a, *model.run_simulation(exp))
+    """The analysed experiment simulated again with fields changed that leave its loops alone
+    (e.g. the anti-windup), at the same slider values."""
+    return figures_pid.simulate_resolved(a, replace(a.exp, **changes), a.loops)
 
 
 class AntiwindupView(PlotView):
@@ -66,7 +90,7 @@ class StateSpaceCompareView(PlotView):
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         ds = _designs(a)
-        runs = {kind: s if kind == a.exp.controller else model.simulation(a, *model.run_simulation(d.exp))
+        runs = {kind: s if kind == a.exp.controller else figures_pid.simulate_resolved(a, d.exp, d.loops)
                 for kind, d in ds.items()}
         self.show(figures_pid.state_space_spec(a, ds, runs))
 
@@ -132,24 +156,3 @@ class SymmetricOptimumView(View):
 
     def remove(self) -> None:
         self.folder.remove()
-
-
-def _needs(controllers: tuple[str, ...], view):
-    """A view factory that refuses a lesson without the controller it needs."""
-    def make(ctx: ViewContext) -> View:
-        if ctx.lesson.scenario.controller not in controllers:
-            raise ValueError(f"view {view.__name__} needs a controller among {', '.join(controllers)}, "
-                             f"not {ctx.lesson.scenario.controller!r}")
-        return view(ctx)
-    return make
-
-
-PID = ("pid", "pid_error")
-VIEWS = {
-    "pid_forms": _needs(PID, PidFormsView),
-    "antiwindup_compare": _needs(PID, AntiwindupView),
-    "symmetric_optimum": _needs(PID, SymmetricOptimumView),
-    "state_space_compare": _needs(STATE_SPACE, StateSpaceCompareView),
-    "pole_map": _needs(STATE_SPACE, PoleMapView),
-}
-PLOTS = ("pid_forms", "antiwindup_compare", "state_space_compare", "pole_map")

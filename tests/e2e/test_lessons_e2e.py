@@ -1,6 +1,7 @@
 """Every lesson in headless Chromium: the page gets ready, the arm is in view and drawn, every
 chart has data, the math is MathML (no raw LaTeX), no page errors; a slider moves the chart; two
-students do not see each other's sliders; `armlab serve --lesson` serves in a subprocess.
+students do not see each other's sliders; the lesson picker and "Next ▶" switch lessons;
+`armlab serve --lesson` serves in a subprocess.
 
 Lessons are discovered through the loader, so a new lessons/*.md is tested without a line here.
 """
@@ -37,18 +38,21 @@ def lesson_with(name: str):
     pytest.skip(f"no lesson has a {name} slider and a step response")
 
 
-def open_lesson(open_page, lesson):
-    """A new student's page showing `lesson` (picked in the Lesson dropdown unless it is the
-    server's default); returns (page, run)."""
+def open_lesson(open_page, lab, lesson):
+    """A new student's page showing `lesson` (made the server's default for new browsers);
+    returns (page, run)."""
+    lab.default_lesson = lesson.id
     page = open_page()
     run = wait_ready(page)
-    picker = page.get_by_role("combobox", name="Lesson")
-    if picker.input_value() != lesson.label:
-        picker.click()
-        page.get_by_role("option", name=lesson.label, exact=True).click()
-        run = wait_ready(page, run=run + 1)
-    assert picker.input_value() == lesson.label
+    assert page.get_by_role("combobox", name="Lesson").input_value() == lesson.label
     return page, run
+
+
+def pick(page, run: int, label: str) -> int:
+    """Choose a lesson in the Lesson dropdown, as a student does; returns the new run."""
+    page.get_by_role("combobox", name="Lesson").click()
+    page.get_by_role("option", name=label, exact=True).click()
+    return wait_ready(page, run=run + 1)
 
 
 def plot_tabs(page) -> list:
@@ -87,8 +91,8 @@ def max_change(a: dict, b: dict) -> float:
 
 
 @pytest.mark.parametrize("lesson", list(LESSONS.values()), ids=list(LESSONS))
-def test_lesson_page(open_page, screenshot_dir, lesson):
-    page, run = open_lesson(open_page, lesson)
+def test_lesson_page(open_page, lab, screenshot_dir, lesson):
+    page, run = open_lesson(open_page, lab, lesson)
     notices = B.dismiss_notifications(page)
     assert not [n for n in notices if n.startswith("Error")], f"error notifications: {notices}"
     page.screenshot(path=str(screenshot_dir / f"{lesson.id}.png"))
@@ -128,15 +132,18 @@ def test_lesson_page(open_page, screenshot_dir, lesson):
     want = [v for v in lesson.views if v in PLOTS]
     assert len(plots) == len(want), f"charts drawn: {sorted(plots)}; the lesson asks for {want}"
     for title, plot in plots.items():
+        if not plot["traces"]:                  # a diagram: drawn shapes with their labels
+            assert plot["shapes"] >= 2 and plot["annotations"] >= 2, f"chart {title!r} is empty: {plot}"
+            continue
         good = [t for t in plot["traces"] if t["x"] and t["y"] and len(t["x"]) == len(t["y"]) >= 2
                 and sum(math.isfinite(v) for v in t["y"]) >= 0.9 * len(t["y"])]
         assert good, f"chart {title!r} has no trace with data: {[(t['name'], len(t['x'] or []), len(t['y'] or [])) for t in plot['traces']]}"
 
 
-def test_slider_moves_the_step_response(open_page, screenshot_dir):
+def test_slider_moves_the_step_response(open_page, lab, screenshot_dir):
     lesson = lesson_with("Kp")
     spec = lesson.slider("Kp")
-    page, run = open_lesson(open_page, lesson)
+    page, run = open_lesson(open_page, lab, lesson)
     before = step_plot(page)
     thumb = B.slider(page, spec.label)
     v0 = float(thumb.get_attribute("aria-valuenow"))
@@ -156,8 +163,8 @@ def test_two_students_are_independent(open_page, lab):
     lesson = lesson_with("Kp")
     spec = lesson.slider("Kp")
     before = set(lab.sessions)                            # sessions of earlier tests may linger
-    a, run_a = open_lesson(open_page, lesson)
-    b, run_b = open_lesson(open_page, lesson)
+    a, run_a = open_lesson(open_page, lab, lesson)
+    b, run_b = open_lesson(open_page, lab, lesson)
     ours = [s for cid, s in list(lab.sessions.items()) if cid not in before]
     assert len(ours) == 2, f"{len(ours)} new sessions on the server for two pages"
     a0, b0 = step_plot(a), step_plot(b)
@@ -175,6 +182,21 @@ def test_two_students_are_independent(open_page, lab):
     assert float(B.slider(b, spec.label).get_attribute("aria-valuenow")) == pytest.approx(spec.initial / spec.scale)
     kp = sorted(s.values.get("Kp") for s in ours)
     assert kp == pytest.approx([spec.initial, spec.initial + spec.step]), f"server-side K_p of the sessions: {kp}"
+
+
+def test_lesson_picker_and_next_button(open_page, lab):
+    """The dropdown opens a lesson; "Next ▶" opens the one after it in the course's order."""
+    if len(LESSONS) < 2:
+        pytest.skip("one lesson: nothing to pick")
+    first, second, *rest = LESSONS.values()
+    page, run = open_lesson(open_page, lab, first)
+    picker = page.get_by_role("combobox", name="Lesson")
+    run = pick(page, run, second.label)
+    assert picker.input_value() == second.label
+    if rest:
+        page.get_by_role("button", name="Next ▶").click()
+        wait_ready(page, run=run + 1)
+        assert picker.input_value() == rest[0].label
 
 
 def test_armlab_serve_subprocess_serves_the_asked_lesson(chromium):

@@ -24,7 +24,7 @@ def free_port() -> int:
 
 @pytest.fixture(scope="module")
 def lab():
-    running = LabServer().start(host="127.0.0.1", port=free_port())
+    running = LabServer().start("geared-joint", host="127.0.0.1", port=free_port())   # the tests use its K_p, K_d
     yield running
     running.stop()
 

@@ -157,6 +157,8 @@ def test_unknown_lesson_from_the_browser_is_ignored(connect):
 
 def test_lesson_picker_previous_next_and_memory(connect, lab):
     ids = list(lab.lessons)
+    i0 = ids.index(lab.default_lesson)
+    ids = ids[i0:]                       # from the lab's default lesson on, in the course's order
     assert len(ids) >= 2
     a, sa = connect()
     assert sa.lesson.id == ids[0] == lab.default_lesson
@@ -245,7 +247,7 @@ def test_simulations_in_worker_processes_give_the_same_result():
 
     out = {}
     for procs in (1, 0):
-        lab = LabServer(sim_processes=procs).start(port=free_port(), warm_up=False)
+        lab = LabServer(sim_processes=procs).start("geared-joint", port=free_port(), warm_up=False)
         try:
             assert (lab.sims is not None) == (procs > 0)
             with LabClient(lab.url) as c:

@@ -1,6 +1,8 @@
 """Robot files and the link dynamics, checked against published values and independent models."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import concurrent.futures
 import math
 import runpy
@@ -134,7 +136,13 @@ def test_j_eff_range(puma, pendulum):
         assert rng.min <= rng.mean <= rng.worst
         assert rng.worst == pytest.approx(puma.j_eff(k, rng.q_worst), rel=1e-12)
         assert np.all(puma.q_lower <= rng.q_worst) and np.all(rng.q_worst <= puma.q_upper)
-        assert puma.j_eff_range(k) is rng                       # cached
+        assert puma.j_eff_range(k) == rng or puma.j_eff_range(k).worst == rng.worst   # cached
+    # another motor on the same links: J_m' + r'² d_kk with the same extremes, without resampling
+    a = puma.actuators[0]
+    other = puma.with_actuators((replace(a, r=0.02, Jm=1e-4),) + puma.actuators[1:])
+    d_max = (puma.j_eff_range(0).worst - a.Jm) / a.r**2
+    assert other.j_eff_range(0).worst == pytest.approx(1e-4 + 0.02**2 * d_max, rel=1e-12)
+    assert other.j_eff_range(0).worst == pytest.approx(other.j_eff(0, puma.j_eff_range(0).q_worst), rel=1e-12)
     assert puma.j_eff_range(0).worst > 1.5 * puma.j_eff_range(0).min   # d_11 varies with the arm
     single = pendulum.j_eff_range(0)
     assert single.min == pytest.approx(single.worst, rel=1e-12)

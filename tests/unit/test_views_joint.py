@@ -307,3 +307,15 @@ def test_views_are_registered():
         assert name in VIEWS
     assert {"motor_speed_step", "motor_bode", "j_eff_motion", "disturbance_parts", "gear_sweep"} <= set(PLOTS)
     assert "motor_readout" not in PLOTS
+
+
+@pytest.mark.parametrize("values", MOTOR_CASES)
+def test_motor_diagram_shows_the_joints_values(lessons, values):
+    a = analysis(lessons["actuated-joint"], **values)
+    act = a.actuator
+    spec = fj.motor_diagram_spec(a)
+    valid(spec)
+    text = " ".join(n["text"] for n in spec["layout"]["annotations"])
+    for x in (act.R, 1e3 * act.L, act.Km, act.Kb, act.Bm, a.exp.J_eff, act.Kb * act.Km / act.R,
+              act.Bm + act.Kb * act.Km / act.R):
+        assert figures.fmt(x) in text

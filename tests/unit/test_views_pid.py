@@ -125,7 +125,7 @@ def test_symmetric_optimum_meets_the_lesson_exercise():
 def test_antiwindup_runs_are_the_experiments_own():
     so = figures_pid.symmetric_optimum_of(analysis("pid"), 2.0)
     a = analysis("pid", Kp=so.parallel.Kp, Ki=so.parallel.Ki, Kd=0.0, step=30.0)
-    runs = {kind: model.simulation(a, *model.run_simulation(replace(a.exp, antiwindup=kind)))
+    runs = {kind: figures_pid.simulate_resolved(a, replace(a.exp, antiwindup=kind), a.loops)   # as the view
             for kind in experiments.ANTIWINDUP}
     spec = figures_pid.antiwindup_spec(a, runs)
     valid(spec)
@@ -214,13 +214,16 @@ def test_state_space_comparison_runs_each_design():
     a = analysis("state-space")
     s = model.simulate(a)
     ds = figures_pid.designs(a)
-    runs = {k: s if k == a.exp.controller else model.simulation(a, *model.run_simulation(d.exp)) for k, d in ds.items()}
+    runs = {k: s if k == a.exp.controller else figures_pid.simulate_resolved(a, d.exp, d.loops) for k, d in ds.items()}
     spec = figures_pid.state_space_spec(a, ds, runs)
     valid(spec)
     for kind, r in runs.items():
         assert r.metrics["stable"]
         direct = experiments.run_joint_step(ds[kind].exp).metrics
         assert r.metrics["final_error"] == pytest.approx(direct["final_error"], rel=1e-9, abs=1e-12)
+        assert r.metrics["overshoot_pct"] == pytest.approx(direct["overshoot_pct"], rel=1e-9, abs=1e-12)
+        # the designs reuse resolved loops: they are the ones a fresh resolve gives
+        assert experiments.resolve(replace(a.exp, controller=kind))[1] == list(ds[kind].loops)
 
 
 def test_same_numbers_gap_is_what_the_figure_says():
@@ -236,3 +239,20 @@ def test_same_numbers_gap_is_what_the_figure_says():
     assert gap_db > 1.0                                         # visible: T_d/T_i ≈ 0.19 at these gains
     spec = figures_pid.pid_forms_spec(a)
     assert any(figures.fmt(gap_db) + " dB" in n["text"] for n in spec["layout"]["annotations"])
+
+
+@pytest.mark.parametrize("lesson_id, i, values", [
+    ("pid", 0, {"Kd": 0.1}),                                   # T_i/T_d = 144/(400·0.1) = 3.6 < 4
+    ("pid", 1, {"Ki": 0.0, "Kp": 16.0}),
+    ("pid", 3, {"Kp": 18.23, "Ki": 711.0, "Kd": 0.0, "step": 30.0, "antiwindup": "clamp"}),
+    ("state-space", 0, {"Q_theta": 20000.0}),
+    ("state-space", 1, {"Q_theta": 10000.0, "Q_omega": 0.25}),
+])
+def test_the_lesson_exercises_can_be_met(lesson_id, i, values):
+    le = LESSONS[lesson_id]
+    ex = le.exercises[i]
+    v = {**le.initial_values(), **dict(ex.given), **values}
+    a = model.analyse(model.experiment(le, v))
+    s = model.simulate(a) if ex.check.quantity in ("overshoot_pct", "abs_final_error") else None
+    assert not model.given_unmet(le, ex.given, v)
+    assert ex.check.passes(model.quantity(ex.check.quantity, a, s))

@@ -1,0 +1,33 @@
+"""The PID lesson in a live session: the anti-windup dropdown reaches the simulation, and the
+symmetric-optimum button moves the sliders (one computation) to the gains of the formula."""
+from __future__ import annotations
+
+import pytest
+
+from app.ui import figures_pid
+from app.ui.session import STORAGE_KEY
+from app.ui.views_pid import SymmetricOptimumView
+
+
+def test_choice_dropdown_and_tuning_button(connect):
+    client, session = connect(storage={STORAGE_KEY: "pid"})
+    assert session.lesson.id == "pid" and session.values["antiwindup"] == "none"
+    run = client.run()
+    client.set_value(client.find("Anti-windup", "Dropdown"), "clamp")
+    client.wait_status(run + 1)
+    assert session.values["antiwindup"] == "clamp"
+    fig = next(f for t, f in client.plots().items() if t.startswith("Anti-windup"))
+    mine = [t["name"] for t in fig["data"] if "(the lesson's setting)" in t.get("name", "")]
+    assert mine and mine[0].startswith("clamping")
+
+    run = client.run()
+    client.click("Set K_p, K_i by the symmetric optimum")
+    client.wait_status(run + 1)
+    a = next(v for v in session.views if isinstance(v, SymmetricOptimumView))._a
+    so = figures_pid.symmetric_optimum_of(a, 2.0)
+    assert session.values["Kp"] == pytest.approx(so.parallel.Kp, rel=1e-12)
+    assert session.values["Ki"] == pytest.approx(so.parallel.Ki, rel=1e-12)
+    assert session.values["Kd"] == 0.0
+    assert float(client.find("K_p", "Slider").value) == pytest.approx(so.parallel.Kp, rel=1e-9)   # the page moved
+    bode = next(f for t, f in client.plots().items() if t.startswith("Bode"))
+    assert any("phase margin 36.9°" in n["text"] for n in bode["layout"]["annotations"])
