@@ -266,26 +266,32 @@ class Simulator:
 
 def _check_growth(res: SimResult) -> None:
     """Flag a loop that has not blown up but does not settle either. With the reference at rest
-    over the second half of the run, compare the peak deviation of the error (about its mean) over
-    the last quarter with that over the quarter before: growing by 20 % is an unstable loop;
-    staying above 90 % while large (5 % of the largest error) is a sustained oscillation, as an
-    unstable loop bounded by the drive's saturation shows (a limit cycle)."""
+    over the second half of the run, compare the last quarter with the quarter before:
+    - the error itself grows by 10 % while large (a real unstable pole, or a slow unstable swing), or
+    - the error oscillates (its deviation about the mean changes sign at least three times) and
+      the oscillation grows by 20 % (unstable), or stays above 90 % while large (5 % of the
+      largest error): a limit cycle, as an unstable loop bounded by the drive's saturation shows.
+    A joint still creeping towards its target (e.g. saturated to the end) is none of these."""
     e = res.error
     N = len(e)
     if N < 40:
         return
     q3, q4 = e[N // 2: 3 * N // 4], e[3 * N // 4:]
-    c3 = q3 - q3.mean(axis=0)
-    c4 = q4 - q4.mean(axis=0)
-    a3, a4 = np.max(np.abs(c3), axis=0), np.max(np.abs(c4), axis=0)
     scale = np.max(np.abs(e), axis=0)
-    grow = (a4 > 1.2 * a3) & (a4 > 1e-6 * (1 + scale))
-    sustained = (a4 > 0.9 * a3) & (a4 > 0.05 * scale) & (scale > 0)
-    bad = grow | sustained
+    tiny = 1e-6 * (1 + scale)
+    m3, m4 = np.max(np.abs(q3), axis=0), np.max(np.abs(q4), axis=0)
+    c3, c4 = q3 - q3.mean(axis=0), q4 - q4.mean(axis=0)
+    a3, a4 = np.max(np.abs(c3), axis=0), np.max(np.abs(c4), axis=0)
+    crossings = np.sum(np.diff(np.sign(c4), axis=0) != 0, axis=0)
+    oscillates = crossings >= 3
+    drifts = (m4 > 1.1 * m3) & (m4 > 0.05 * scale) & (m4 > tiny)
+    grows = oscillates & (a4 > 1.2 * a3) & (a4 > tiny)
+    cycles = oscillates & (a4 > 0.9 * a3) & (a4 > 0.05 * scale) & (scale > 0)
+    bad = drifts | grows | cycles
     if np.any(bad):
         j = int(np.flatnonzero(bad)[0])
         above = np.flatnonzero(np.abs(c4[:, j]) > 0.9 * a3[j])
         res.stable = False
         res.t_unstable = float(res.t[3 * N // 4 + (above[0] if above.size else 0)])
-        res.reason = (f"the oscillation of joint {j + 1} grows (unstable loop)" if grow[j] else
+        res.reason = (f"the error of joint {j + 1} grows (unstable loop)" if drifts[j] or grows[j] else
                       f"joint {j + 1} keeps oscillating and never settles (a limit cycle: an unstable loop held by saturation)")

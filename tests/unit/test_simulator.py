@@ -269,3 +269,12 @@ def test_runs_are_deterministic(pendulum):
 def test_controller_period_must_be_a_multiple_of_the_step(pendulum):
     with pytest.raises(ValueError, match="not a multiple"):
         Simulator(pendulum, dt=1e-3).run(PDTacho(1.5e-3, 1.0, 0.0), Step([0.0], [0.1]), 0.1)
+
+
+def test_a_joint_still_saturated_at_the_end_is_not_called_unstable(pendulum):
+    """A big step under a low voltage limit: the joint creeps towards the target for the whole
+    run, saturated — slow, not unstable."""
+    robot = without_gravity(pendulum)
+    a = robot.actuators[0]
+    res = Simulator(robot, "voltage", dt=1e-3, v_max=2.0).run(PDTacho(1e-3, 20.0, 0.0), Step([0.0], [a.r * 200]), 1.0)
+    assert res.saturated[-1, 0] and res.stable, res.reason
