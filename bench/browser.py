@@ -60,15 +60,19 @@ def e2e_latency(url: str, n: int = 50, slider: str | None = None, timeout: float
     return out
 
 
-def time_to_ready(argv: list[str] | None = None, path: str = "/", timeout: float = 120.0) -> float:
+def time_to_ready(argv: list[str] | None = None, path: str = "/", timeout: float = 120.0,
+                  parts: dict | None = None) -> float:
     """Seconds from starting the server command `argv` (default: `python -m app.cli serve` on a
-    free port) until its page at `path` is ready in Chromium (launched beforehand, not counted)."""
+    free port) until its page at `path` is ready in Chromium (launched beforehand, not counted).
+    `parts`, if given, receives {"url": seconds until the server printed its URL}."""
     with sync_playwright() as pw:
         browser = B.launch(pw)
         try:
             page = B.new_page(browser)
             t0 = time.perf_counter()
             with B.ServeProcess(argv or B.serve_argv(), timeout=timeout) as srv:
+                if parts is not None:
+                    parts["url"] = time.perf_counter() - t0
                 page.goto(srv.url + path)
                 B.wait_ready(page, timeout=timeout)
                 return time.perf_counter() - t0
@@ -92,9 +96,14 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     extra = ["--lesson", args.lesson] if args.lesson else []
 
-    ready = [time_to_ready([*B.serve_argv(), *extra]) for _ in range(args.ready_repeat)]
+    ready, url = [], []
+    for _ in range(args.ready_repeat):
+        parts: dict = {}
+        ready.append(time_to_ready([*B.serve_argv(), *extra], parts=parts))
+        url.append(parts["url"])
     print(f"time to ready (armlab serve → page ready), {len(ready)} starts: "
-          f"min {min(ready):.2f} s, median {statistics.median(ready):.2f} s, max {max(ready):.2f} s")
+          f"min {min(ready):.2f} s, median {statistics.median(ready):.2f} s, max {max(ready):.2f} s "
+          f"(of which the server printing its URL: median {statistics.median(url):.2f} s)")
 
     with B.ServeProcess([*B.serve_argv(), *extra]) as srv:
         lat = e2e_latency(srv.url, n=args.n, slider=args.slider)

@@ -81,7 +81,9 @@ def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int |
         with LabClient(lab.url) as client:
             client.wait_status(1, timeout=60)
             (session,) = lab.sessions.values()
-            spec = next(s for s in session.lesson.sliders if s.label.startswith(slider))
+            spec = next((s for s in session.lesson.sliders if s.label.startswith(slider or "")), None)
+            if spec is None:  # this lesson has no such slider: move its first one
+                spec = session.lesson.sliders[0]
             round_trip = []
             for v in values_for(spec, n):
                 run = client.run()
@@ -166,12 +168,28 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, default=50, help="slider changes timed")
     ap.add_argument("--lesson", help="lesson id (default: the first lesson)")
-    ap.add_argument("--slider", default="K_p", help="label (prefix) of the slider moved")
+    ap.add_argument("--slider", default="K_p", help="label (prefix) of the slider moved (the lesson's first "
+                                                     "slider when it has none such)")
+    ap.add_argument("--all", action="store_true", help="every lesson in turn, server side only, one student")
     ap.add_argument("--students", type=int, default=10, help="sessions moving a slider at once (1: skip)")
     ap.add_argument("--no-browser", action="store_true", help="skip the Chromium measurements")
     args = ap.parse_args(argv)
 
     from app.ui.simpool import default_processes
+
+    if args.all:
+        from app.lessons import load_lessons
+
+        print(f"server side, every lesson, slider {args.slider!r} (else the first), n={args.n}, {os.cpu_count()} cores:")
+        for lesson_id in load_lessons():
+            res = server_side(lesson_id, args.slider, args.n, sim_processes=default_processes(), baseline=True)
+            for name in ("round trip (slider sent → all figures received)", "  in the session: all figures sent",
+                         "  in the session: linear figures sent"):
+                print(f"  {lesson_id:<18} " + show(name.strip(), res[name]))
+            rt = statistics.median(res["round trip (slider sent → all figures received)"])
+            base = statistics.median(res["baseline: the same work, no server, one thread"])
+            print(f"  {lesson_id:<18} ratio round trip / baseline (medians): {rt / base:.2f}")
+        return 0
 
     print(f"server side, lesson {args.lesson or '(default)'}, slider {args.slider!r}, "
           f"{os.cpu_count()} cores:")
