@@ -16,6 +16,7 @@ import pytest
 from app.lessons import load_lessons
 from app.physics.robot import load_robot
 from app.ui import browser as B
+from app.ui.scene import HOLD_END_S, HOLD_START_S
 from app.ui.views import PLOTS
 
 from .conftest import wait_ready
@@ -26,9 +27,17 @@ RAW_TEX = re.compile(r"\$|\\(?:frac|tfrac|sqrt|theta|zeta|omega|mathrm|mathbf|le
 
 # the arm must fill a real part of the 3D view, and its box must be drawn (not background)
 ARM_MIN_AREA = 0.01          # projected box ≥ 1 % of the 3D view
-ARM_MIN_IN_VIEW = 0.9        # ≥ 90 % of that box inside the view
+ARM_MIN_IN_VIEW = 0.98       # ≥ 98 % of that box inside the view, at every moment of the replay
 ARM_MIN_INKED = 0.12         # ≥ 12 % of the box's pixels differ from the background colour
 QUIET_S = 1.5                # how long an untouched page must stay unchanged
+REPLAY_WATCH_MAX_S = 6.0     # longest stretch of the arm's replay watched
+
+
+def in_view(where: dict) -> float:
+    """Share of the arm's projected box inside the 3D view."""
+    box, vis = where["box"], where["visible"]
+    area = box["width"] * box["height"] if box else 0.0
+    return vis["width"] * vis["height"] / area if vis and area > 0 else 0.0
 
 
 def lesson_with(name: str):
@@ -104,12 +113,10 @@ def test_lesson_page(open_page, lab, screenshot_dir, lesson):
         nq = load_robot(lesson.robot).nq
         assert len(meshes) >= nq, f"{len(meshes)} shapes in the scene for a {nq}-joint arm: {sorted(tree)}"
         where = B.meshes_on_screen(page, "/")
-        view = where["canvas"]
-        assert where["box"] is not None, f"the arm is behind the camera: {where}"
-        box, vis = where["box"], where["visible"]
+        view, box, vis = where["canvas"], where["box"], where["visible"]
+        assert box is not None, f"the arm is behind the camera: {where}"
+        assert in_view(where) >= ARM_MIN_IN_VIEW, f"the arm is out of the 3D view (camera?): box {box}, view {view}"
         area = box["width"] * box["height"]
-        seen = vis["width"] * vis["height"] / area if vis and area > 0 else 0.0
-        assert seen >= ARM_MIN_IN_VIEW, f"the arm is out of the 3D view (camera?): box {box}, view {view}"
         assert area >= ARM_MIN_AREA * view["width"] * view["height"], f"the arm is a speck: box {box}, view {view}"
         whole = B.screenshot_array(page, clip=view)
         bg = B.background(whole)
@@ -138,6 +145,19 @@ def test_lesson_page(open_page, lab, screenshot_dir, lesson):
         good = [t for t in plot["traces"] if t["x"] and t["y"] and len(t["x"]) == len(t["y"]) >= 2
                 and sum(math.isfinite(v) for v in t["y"]) >= 0.9 * len(t["y"])]
         assert good, f"chart {title!r} has no trace with data: {[(t['name'], len(t['x'] or []), len(t['y'] or [])) for t in plot['traces']]}"
+
+    # --- the arm stays in view while it replays its motion (start pose, motion, end pose)
+    if "arm" in lesson.views:
+        cycle = min(HOLD_START_S + lesson.scenario.duration + HOLD_END_S, REPLAY_WATCH_MAX_S)
+        t_end, worst = time.monotonic() + cycle, None
+        while time.monotonic() < t_end:
+            where = B.meshes_on_screen(page, "/")
+            if worst is None or in_view(where) < in_view(worst):
+                worst = where
+            time.sleep(0.1)
+        assert in_view(worst) >= ARM_MIN_IN_VIEW, (
+            f"the arm leaves the 3D view during its replay ({in_view(worst):.0%} of it in view at worst): "
+            f"box {worst['box']}, view {worst['canvas']}")
 
 
 def test_slider_moves_the_step_response(open_page, lab, screenshot_dir):
