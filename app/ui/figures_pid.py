@@ -228,19 +228,8 @@ def antiwindup_spec(a: Analysis, runs: dict[str, Simulation]) -> dict:
                      "xaxis": "x2", "yaxis": "y2"})
         if cut:
             notes.append(_note(f"{AW_NAME[kind]}: leaves the plot", y=0.98 - 0.08 * len(notes)))
-    shapes = [{"type": "line", "xref": "x2 domain", "yref": "y2", "x0": 0, "x1": 1, "y0": lim, "y1": lim,
-               "line": {"color": RED, "width": 1, "dash": "dot"}} for lim in (act.v_max, -act.v_max)]
-    layout = {
-        "title": f"Anti-windup: the same PID, voltage limited to ±{act.v_max:g} V",
-        "xaxis": _axis("", anchor="y", matches="x2", showticklabels=False, range=[0, exp.duration]),
-        "yaxis": _axis("θ − θ*(0⁻) [rad]", domain=[0.36, 1.0]),
-        "xaxis2": _axis("t [s]", anchor="y2", range=[0, exp.duration]),
-        "yaxis2": _axis("v [V]", domain=[0.0, 0.26], range=[-1.25 * act.v_max, 1.25 * act.v_max], nticks=5),
-        "shapes": shapes, "annotations": notes,
-        "legend": {"orientation": "h", "x": 0, "y": 1.0, "yanchor": "bottom", "font": {"size": 11}},
-        "margin": {"l": 62, "r": 16, "t": 118, "b": 46},
-    }
-    return _spec(data, layout)
+    return _spec(data, _overlay_layout(f"Anti-windup: the same PID, voltage limited to ±{act.v_max:g} V",
+                                       exp.duration, act.v_max, notes))
 
 
 # --- state-space designs -----------------------------------------------------------------------
@@ -358,16 +347,21 @@ def state_space_spec(a: Analysis, ds: dict[str, Design], runs: dict[str, Simulat
                      "xaxis": "x2", "yaxis": "y2"})
         if cut or not m.get("stable", True):
             notes.append(_note(f"{DESIGN_NAME[kind]}: UNSTABLE", y=0.98 - 0.08 * len(notes)))
+    return _spec(data, _overlay_layout(f"Three state-space designs, step of joint {exp.joint + 1}",
+                                       exp.duration, act.v_max, notes))
+
+
+def _overlay_layout(title: str, duration: float, v_max: float, notes: list) -> dict:
+    """Responses on top, voltages below with the ±v_max limits dotted: the overlay charts."""
     shapes = [{"type": "line", "xref": "x2 domain", "yref": "y2", "x0": 0, "x1": 1, "y0": lim, "y1": lim,
-               "line": {"color": RED, "width": 1, "dash": "dot"}} for lim in (act.v_max, -act.v_max)]
-    layout = {
-        "title": f"Three state-space designs, step of joint {exp.joint + 1}",
-        "xaxis": _axis("", anchor="y", matches="x2", showticklabels=False, range=[0, exp.duration]),
+               "line": {"color": RED, "width": 1, "dash": "dot"}} for lim in (v_max, -v_max)]
+    return {
+        "title": title,
+        "xaxis": _axis("", anchor="y", matches="x2", showticklabels=False, range=[0, duration]),
         "yaxis": _axis("θ − θ*(0⁻) [rad]", domain=[0.36, 1.0]),
-        "xaxis2": _axis("t [s]", anchor="y2", range=[0, exp.duration]),
-        "yaxis2": _axis("v [V]", domain=[0.0, 0.26], range=[-1.25 * act.v_max, 1.25 * act.v_max], nticks=5),
+        "xaxis2": _axis("t [s]", anchor="y2", range=[0, duration]),
+        "yaxis2": _axis("v [V]", domain=[0.0, 0.26], range=[-1.25 * v_max, 1.25 * v_max], nticks=5),
         "shapes": shapes, "annotations": notes,
         "legend": {"orientation": "h", "x": 0, "y": 1.0, "yanchor": "bottom", "font": {"size": 11}},
         "margin": {"l": 62, "r": 16, "t": 118, "b": 46},
     }
-    return _spec(data, layout)
