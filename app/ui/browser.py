@@ -345,6 +345,25 @@ def meshes_on_screen(page, prefix: str) -> dict | None:
     return page.evaluate(_MESHES_ON_SCREEN_JS, prefix)
 
 
+def watch_meshes(page, prefix: str, every_ms: int = 100) -> None:
+    """Start sampling `meshes_on_screen` in the page every `every_ms`, keeping the sample with
+    the least of its box in view (the arm moves while the test does other things)."""
+    page.evaluate("""([fn, prefix, every]) => {
+        const f = eval(fn), W = window.__armlabWatch = {t0: performance.now(), n: 0, worst: null, share: 2};
+        const share = (w) => { if (!w || !w.box || !w.visible) return 0;
+            const a = w.box.width * w.box.height; return a > 0 ? w.visible.width * w.visible.height / a : 0; };
+        W.timer = setInterval(() => { const w = f(prefix); W.n++; const s = share(w);
+            if (s < W.share) { W.share = s; W.worst = w; } }, every);
+    }""", [_MESHES_ON_SCREEN_JS, prefix, every_ms])
+
+
+def watched_meshes(page) -> dict:
+    """{seconds, samples, share (least share of the box in view), worst (that sample)} since
+    `watch_meshes`; the sampling goes on."""
+    return page.evaluate("""() => { const W = window.__armlabWatch;
+        return {seconds: (performance.now() - W.t0) / 1000, samples: W.n, share: W.share, worst: W.worst}; }""")
+
+
 def slider(page, label: str):
     """The thumb (role=slider) of the slider whose label text is `label` (or starts with it)."""
     sid = page.evaluate(_SLIDER_ID_JS, label)

@@ -51,8 +51,12 @@ def _z_to(axis: np.ndarray) -> np.ndarray:
 class ArmScene:
     """The robot's primitive visuals under `root`, in one scene (a client's scene: per student)."""
 
-    def __init__(self, scene, robot: Robot, joint: int, root: str = "/armlab/arm"):
+    def __init__(self, scene, robot: Robot, joint: int, root: str = "/armlab/arm",
+                 visits: tuple[np.ndarray, ...] = ()):
+        """visits: other poses the motion reaches (e.g. a lesson's target pose): the camera
+        frames them too, so that the arm stays in view all along."""
         self.robot, self.joint, self.root = robot, joint, root
+        self._visits = visits
         self._scene = scene
         self._handles = []
         self._frames: dict[str, object] = {}
@@ -117,19 +121,21 @@ class ArmScene:
     def extent(self) -> tuple[np.ndarray, float]:
         """(centre, radius) of a sphere around every shape at the current pose, for the camera
         (the clock label, just above the highest shape, falls inside it)."""
-        pts = self._corners()
+        pts = np.concatenate([self._corners()] + [self._corners(dict(self.robot.fk(q))) for q in self._visits])
         centre = (pts.min(axis=0) + pts.max(axis=0)) / 2
         return centre, float(np.max(np.linalg.norm(pts - centre, axis=1)))
 
-    def _corners(self) -> np.ndarray:
-        """The corners of each shape's bounding box at the current pose, world coordinates."""
+    def _corners(self, link_poses: dict[str, np.ndarray] | None = None) -> np.ndarray:
+        """The corners of each shape's bounding box at the current pose (or at the given link
+        poses), world coordinates."""
+        link_poses = self._last if link_poses is None else link_poses
         corners = []
         for v in self.robot.visuals:
             half = (np.array(v.size) / 2 if v.shape == "box" else
                     np.array([v.size[0], v.size[0], v.size[1] / 2]) if v.shape == "cylinder" else
                     np.full(3, v.size[0]))
             box = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
-            T = self._last[v.link] @ v.origin
+            T = link_poses[v.link] @ v.origin
             corners.append(box @ T[:3, :3].T + T[:3, 3])
         return np.concatenate(corners) if corners else np.zeros((1, 3))
 

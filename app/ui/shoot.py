@@ -116,12 +116,14 @@ def _shoot_one(lab, browser, lesson_id: str, values: dict[str, float], path: Pat
             if handle.value != shown:
                 handle.value = shown                   # the slider's own callback runs, as for a drag
                 run = B.wait_ready(page, run=run + 1)
-        B.dismiss_notifications(page)
+        notices = B.dismiss_notifications(page)
         _wait_arm_at_rest(session)
         B.wait_ready(page, run=run)
         page.screenshot(path=str(path))
-        if page.armlab_errors.errors:
-            raise RuntimeError(f"errors in the page of {lesson_id}: " + "; ".join(page.armlab_errors.errors))
+        errors = page.armlab_errors.errors + [n for n in notices if n.startswith("Error")]
+        if session.errors or errors:
+            raise RuntimeError(f"errors in the page of {lesson_id} ({session.errors} reported by its session): "
+                               + "; ".join(errors))
     finally:
         page.context.close()
     return path

@@ -121,7 +121,9 @@ class ArmView(View):
 
         robot = load_robot(ctx.lesson.robot)
         self.joint = ctx.lesson.scenario.joint - 1
-        self.arm = scene.ArmScene(ctx.client.scene, robot, self.joint)
+        target = getattr(ctx.lesson.scenario, "target_pose", None)
+        visits = (robot.poses[target],) if target in robot.poses else ()
+        self.arm = scene.ArmScene(ctx.client.scene, robot, self.joint, visits=visits)
         ctx.on_camera(self.arm)
         self.replay = scene.Replay(self.arm, ctx.client.atomic,
                                    name=f"armlab-replay-{getattr(ctx.client, 'client_id', '?')}")

@@ -56,6 +56,7 @@ def open_page(chromium, lab):
     fails on page errors, console errors (the software-WebGL notice excepted) and on errors
     the sessions reported (red notifications)."""
     pages = []
+    before = set(lab.sessions)
 
     def _open(path: str = "/"):
         page = B.new_page(chromium)
@@ -65,7 +66,8 @@ def open_page(chromium, lab):
 
     yield _open
     errors = [e for p in pages for e in p.armlab_errors.errors]
-    errors += [f"session {cid}: {s.errors} error(s) reported" for cid, s in list(lab.sessions.items()) if s.errors]
+    errors += [f"session {cid}: {s.errors} error(s) reported" for cid, s in list(lab.sessions.items())
+               if cid not in before and s.errors]
     for p in pages:
         p.context.close()
     if errors:

@@ -123,6 +123,7 @@ def test_lesson_page(open_page, lab, screenshot_dir, lesson):
         x0, y0 = int(vis["x"] - view["x"]), int(vis["y"] - view["y"])
         inked = B.drawn_fraction(whole[y0:y0 + int(vis["height"]), x0:x0 + int(vis["width"])], bg)
         assert inked >= ARM_MIN_INKED, f"the arm's box is {inked:.1%} drawn (background {bg.tolist()}): box {vis}"
+        B.watch_meshes(page, "/")              # the replay goes on while the math and charts are checked
 
     # --- the math: MathML elements with a size, no raw LaTeX anywhere on the page
     text = page.inner_text("body")
@@ -146,18 +147,16 @@ def test_lesson_page(open_page, lab, screenshot_dir, lesson):
                 and sum(math.isfinite(v) for v in t["y"]) >= 0.9 * len(t["y"])]
         assert good, f"chart {title!r} has no trace with data: {[(t['name'], len(t['x'] or []), len(t['y'] or [])) for t in plot['traces']]}"
 
-    # --- the arm stays in view while it replays its motion (start pose, motion, end pose)
+    # --- the arm stayed in view while it replayed its motion (start pose, motion, end pose)
     if "arm" in lesson.views:
         cycle = min(HOLD_START_S + lesson.scenario.duration + HOLD_END_S, REPLAY_WATCH_MAX_S)
-        t_end, worst = time.monotonic() + cycle, None
-        while time.monotonic() < t_end:
-            where = B.meshes_on_screen(page, "/")
-            if worst is None or in_view(where) < in_view(worst):
-                worst = where
-            time.sleep(0.1)
-        assert in_view(worst) >= ARM_MIN_IN_VIEW, (
-            f"the arm leaves the 3D view during its replay ({in_view(worst):.0%} of it in view at worst): "
-            f"box {worst['box']}, view {worst['canvas']}")
+        page.wait_for_function("(s) => (performance.now() - window.__armlabWatch.t0) / 1000 >= s", arg=cycle,
+                               timeout=(cycle + 30) * 1000)
+        w = B.watched_meshes(page)
+        assert w["samples"] >= 5 and w["worst"] is not None, f"the arm was hardly sampled: {w}"
+        assert w["share"] >= ARM_MIN_IN_VIEW, (
+            f"the arm leaves the 3D view during its replay ({w['share']:.0%} of it in view at worst, "
+            f"{w['samples']} samples over {w['seconds']:.1f} s): box {w['worst']['box']}, view {w['worst']['canvas']}")
 
 
 def test_slider_moves_the_step_response(open_page, lab, screenshot_dir):
