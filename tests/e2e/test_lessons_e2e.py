@@ -182,8 +182,9 @@ def test_two_students_are_independent(open_page, lab):
     lesson = lesson_with("Kp")
     spec = lesson.slider("Kp")
     before = set(lab.sessions)                            # sessions of earlier tests may linger
-    a, run_a = open_lesson(open_page, lab, lesson)
-    b, run_b = open_lesson(open_page, lab, lesson)
+    lab.default_lesson = lesson.id
+    a, b = open_page(), open_page()                       # both load at once
+    run_a, run_b = wait_ready(a), wait_ready(b)
     ours = [s for cid, s in list(lab.sessions.items()) if cid not in before]
     assert len(ours) == 2, f"{len(ours)} new sessions on the server for two pages"
     a0, b0 = step_plot(a), step_plot(b)
