@@ -378,14 +378,29 @@ class JointStepResult:
         return {"params": self.params, "metrics": self.metrics, "prediction": self.prediction}
 
 
+def end_pose(exp: JointStep) -> np.ndarray:
+    """Where the motion of a resolved experiment ends (a ramp: after `duration`)."""
+    if exp.reference == "pose":
+        return exp.robot.poses[exp.target_pose].copy()
+    q1 = exp.robot.q_home().copy()
+    q1[exp.joint] += exp.robot.actuators[exp.joint].r * (
+        exp.rate * exp.duration if exp.reference == "ramp" else exp.step)
+    return q1
+
+
+def end_load(exp: JointStep) -> tuple[float, float]:
+    """(d0, d_loop): the load on the joint where the motion ends, g_k + d_ext, and the part of
+    it the loop must fight (d_ext alone when gravity is fed forward) — what ε_pos, ε_vel use."""
+    d0 = float(exp.robot.gravity(end_pose(exp))[exp.joint]) + exp.d_ext
+    return d0, (exp.d_ext if exp.gravity_ff else d0)
+
+
 def run_joint_step(exp: JointStep) -> JointStepResult:
     """Resolve the defaults, simulate the robot, predict with the linear model."""
     exp, loops = resolve(exp)
     k = exp.joint
     act = exp.robot.actuators[k]
-    q1 = exp.robot.q_home().copy()
-    q1[k] += act.r * (exp.rate * exp.duration if exp.reference == "ramp" else exp.step)
-    d0 = float(exp.robot.gravity(q1)[k]) + exp.d_ext   # the load on the joint where the motion ends
+    d0, d_loop = end_load(exp)
     res, q_before = simulate(exp, loops)
     loop = loops[k]
     params = {
@@ -400,9 +415,9 @@ def run_joint_step(exp: JointStep) -> JointStepResult:
     for name in ("rate", "T_move", "tau", "antiwindup", "noise", "d_ext", "gravity_ff") + \
             (("wn_des", "zeta_des", "obs_factor", "Q_theta", "Q_omega", "R_u") if exp.controller in STATE_SPACE else ()):
         params[name] = getattr(exp, name)
-    prediction = linear.prediction(loop, d0=0.0 if exp.gravity_ff else d0, step=exp.step)
+    prediction = linear.prediction(loop, d0=d_loop, step=exp.step)
     if exp.reference == "ramp":
-        prediction["eps_vel"] = linear.eps_vel(loop, 0.0 if exp.gravity_ff else d0, exp.rate)
+        prediction["eps_vel"] = linear.eps_vel(loop, d_loop, exp.rate)
     return JointStepResult(exp, loop, res, q_before, d0, params, metrics(exp, res, q_before), prediction)
 
 

@@ -185,12 +185,10 @@ def analyse(exp: JointStep) -> Analysis:
     k = exp.joint
     loop = loops[k]
     q0 = exp.robot.q_home()
-    q1 = q0.copy()
-    q1[k] += exp.robot.actuators[k].r * exp.step
-    d0 = float(exp.robot.gravity(q1)[k]) + exp.d_ext     # the load where the motion ends
+    d0, d_loop = experiments.end_load(exp)
     stable = linear.is_stable(loop)
     poles = linear.closed_loop_poles(loop)
-    eps = linear.eps_pos(loop, 0.0 if exp.gravity_ff else d0)   # as experiments.run_joint_step
+    eps = linear.eps_pos(loop, d_loop)
     t = np.linspace(0.0, exp.duration, PREDICTION_POINTS)
     theta = exp.step * step_response(linear.closed_loop_reference(loop), t) - (eps or 0.0)
     metrics = _predicted_metrics(loop, exp.step, _metrics_horizon(poles, exp.duration)) if stable else \
