@@ -20,6 +20,7 @@ for margins and times), never NaN.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -85,14 +86,30 @@ def _mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return _trim(np.polymul(a, b))
 
 
+def _frozen(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Read-only arrays: what the caches below hand out is shared by every caller."""
+    for x in arrays:
+        x.setflags(write=False)
+    return arrays
+
+
+# The algebra below is a pure function of a frozen JointLoop: cached, so that the page's many
+# views of one loop (poles, Routh, ζ, Bode, prediction, loci) build each polynomial once.
+_CACHE = 1024
+
+
 def _plant_polys(loop: JointLoop) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(n, dn, nd): P = n/dn (Θ/V) and P_d = nd/dn (Θ/d), from the Actuator's own models."""
-    a, J = loop.actuator, loop.J_eff
-    if loop.model == "reduced":
+    return _plant_polys_of(loop.actuator, loop.J_eff, loop.model)
+
+
+@functools.lru_cache(maxsize=_CACHE)
+def _plant_polys_of(a: Actuator, J: float, model: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    if model == "reduced":
         P, Pd, scale = a.tf_theta_v_reduced(J), a.tf_theta_load_reduced(J), 1.0
     else:
         P, Pd, scale = a.tf_theta_v(J), a.tf_theta_load(J), a.R
-    return P.num[0][0] / scale, P.den[0][0] / scale, Pd.num[0][0] / scale
+    return _frozen(P.num[0][0] / scale, P.den[0][0] / scale, Pd.num[0][0] / scale)
 
 
 def _controller_gains(Kp: float, Kd: float, Ki: float, structure: str, tau: float,
@@ -117,6 +134,7 @@ def _controller(loop: JointLoop, integrator: bool) -> tuple[np.ndarray, np.ndarr
     return _controller_gains(loop.Kp, loop.Kd, loop.Ki, loop.structure, loop.tau, integrator)
 
 
+@functools.lru_cache(maxsize=_CACHE)
 def characteristic_affine(loop: JointLoop, gain: str) -> tuple[np.ndarray, np.ndarray]:
     """(a0, a1) with characteristic polynomial a0(s) + K a1(s), K = the loop's value of `gain`.
 
@@ -133,7 +151,7 @@ def characteristic_affine(loop: JointLoop, gain: str) -> tuple[np.ndarray, np.nd
     unit_gains = {k: (1.0 if k == gain else 0.0) for k in gains}
     rest, _, c_d = _controller_gains(**rest_gains, structure=loop.structure, tau=loop.tau, integrator=integrator)
     unit, _, _ = _controller_gains(**unit_gains, structure=loop.structure, tau=loop.tau, integrator=integrator)
-    return _add(np.polymul(c_d, dn), np.polymul(rest, n)), _mul(unit, n)
+    return _frozen(_add(np.polymul(c_d, dn), np.polymul(rest, n)), _mul(unit, n))
 
 
 # --- transfer functions ----------------------------------------------------------------------
@@ -149,6 +167,7 @@ def plant_disturbance(loop: JointLoop) -> ct.TransferFunction:
     return ct.tf(nd, dn)
 
 
+@functools.lru_cache(maxsize=_CACHE)
 def characteristic_polynomial(loop: JointLoop) -> np.ndarray:
     """Closed-loop characteristic polynomial, highest power first.
 
@@ -156,9 +175,10 @@ def characteristic_polynomial(loop: JointLoop) -> np.ndarray:
     """
     n, dn, _ = _plant_polys(loop)
     c_y, _, c_d = _controller(loop, loop.integrating)
-    return _add(np.polymul(c_d, dn), np.polymul(c_y, n))
+    return _frozen(_add(np.polymul(c_d, dn), np.polymul(c_y, n)))[0]
 
 
+@functools.lru_cache(maxsize=_CACHE)
 def open_loop(loop: JointLoop) -> ct.TransferFunction:
     """L(s) = C_y(s) P(s), C_y = K_p + K_d s (+ K_i/s) (/(1 + τ s)).
 
@@ -170,6 +190,7 @@ def open_loop(loop: JointLoop) -> ct.TransferFunction:
     return ct.tf(_mul(c_y, n), _mul(c_d, dn))
 
 
+@functools.lru_cache(maxsize=_CACHE)
 def closed_loop_reference(loop: JointLoop) -> ct.TransferFunction:
     """Θ/Θ* = C_r P/(1 + C_y P); reduced tacho: (K_p K_m/R)/characteristic_polynomial."""
     n, _, _ = _plant_polys(loop)
@@ -177,6 +198,7 @@ def closed_loop_reference(loop: JointLoop) -> ct.TransferFunction:
     return ct.tf(_mul(c_r, n), characteristic_polynomial(loop))
 
 
+@functools.lru_cache(maxsize=_CACHE)
 def closed_loop_disturbance(loop: JointLoop) -> ct.TransferFunction:
     """Θ/d = P_d/(1 + C_y P); reduced PD/tacho: −r/characteristic_polynomial."""
     _, _, nd = _plant_polys(loop)
@@ -185,9 +207,10 @@ def closed_loop_disturbance(loop: JointLoop) -> ct.TransferFunction:
 
 
 # --- poles, damping, stability ---------------------------------------------------------------
+@functools.lru_cache(maxsize=_CACHE)
 def closed_loop_poles(loop: JointLoop) -> np.ndarray:
     """Roots of the characteristic polynomial [rad/s], sorted by real part, then imaginary."""
-    return np.sort_complex(np.roots(characteristic_polynomial(loop)).astype(complex))
+    return _frozen(np.sort_complex(np.roots(characteristic_polynomial(loop)).astype(complex)))[0]
 
 
 def damping(loop: JointLoop) -> list[tuple[complex, float, float]]:
@@ -226,6 +249,7 @@ def zeta_wn(loop: JointLoop) -> tuple[float, float] | None:
     return (float(-np.sign(p1.real)), float(wn)) if wn > 0 else None
 
 
+@functools.lru_cache(maxsize=_CACHE)
 def routh(loop: JointLoop) -> RouthResult:
     """Routh test of the characteristic polynomial (reduced PD: all coefficients > 0)."""
     return routh_array(characteristic_polynomial(loop))

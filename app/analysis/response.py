@@ -162,7 +162,8 @@ def bode_data(loop: JointLoop, omega: np.ndarray | None = None) -> BodeData:
 @dataclass(frozen=True)
 class RootLocus:
     """Closed-loop poles against one gain K, the other gains as in the loop: the roots of
-    a0(s) + K a1(s), i.e. the root locus of K·G(s) with G = a1/a0, by ct.root_locus_map.
+    a0(s) + K a1(s), i.e. the root locus of K·G(s) with G = a1/a0 (locus_roots: the same roots
+    as ct.root_locus_map, all gains in one batched eigenvalue call, branches matched optimally).
     For the notes' "effect of K_p for K_d = 0", pass a loop with Kd = 0.
 
     gain: "Kp", "Kd" or "Ki". gains: (n,) ≥ 0, sorted; they include 0, the loop's value (if
@@ -202,6 +203,42 @@ def _breakaways(a0: np.ndarray, a1: np.ndarray) -> list[tuple[float, float]]:
     return sorted(out)
 
 
+def locus_roots(a0: np.ndarray, a1: np.ndarray, gains: np.ndarray) -> np.ndarray:
+    """The roots of a0(s) + K a1(s) for every K of `gains` (deg a1 ≤ deg a0): (len(gains),
+    deg a0) complex, each column one branch. All companion matrices go to one batched
+    eigenvalue call; consecutive rows are matched by the assignment of least total distance
+    (python-control's root_locus_map takes the nearest root greedily, one at a time). A row
+    whose degree drops (a0 + K a1 loses its leading term) gets its missing roots at ∞, as there."""
+    from scipy.optimize import linear_sum_assignment
+
+    a0, a1 = np.trim_zeros(np.asarray(a0, float), "f"), np.trim_zeros(np.asarray(a1, float), "f")
+    deg = a0.size - 1
+    gains = np.asarray(gains, dtype=float)
+    if deg < 1:
+        return np.zeros((gains.size, 0), complex)
+    if a1.size > a0.size:
+        raise ValueError("the locus needs deg a1 ≤ deg a0 (a proper loop)")
+    c = a0[None, :] + gains[:, None] * np.pad(a1, (a0.size - a1.size, 0))[None, :]
+    lead = c[:, 0]
+    ok = np.abs(lead) > 1e-12 * np.abs(c).max(axis=1)
+    comp = np.zeros((gains.size, deg, deg))
+    comp[:, 0, :] = -c[:, 1:] / np.where(ok, lead, 1.0)[:, None]
+    comp[:, np.arange(1, deg), np.arange(deg - 1)] = 1.0
+    roots = np.linalg.eigvals(comp).astype(complex)
+    for i in np.flatnonzero(~ok):                  # the degree drops: finite roots, the rest at ∞
+        r = np.roots(c[i])
+        roots[i] = np.concatenate([r, np.full(deg - r.size, np.inf)])
+    out = np.empty_like(roots)
+    out[0] = roots[0][np.lexsort((roots[0].imag, roots[0].real))]
+    for i in range(1, gains.size):
+        prev, cur = out[i - 1], roots[i]
+        d = np.abs(prev[:, None] - cur[None, :])
+        d[~np.isfinite(d)] = 1e300
+        _, cols = linear_sum_assignment(d)
+        out[i] = cur[cols]
+    return out
+
+
 def _natural_gain(a0: np.ndarray, a1: np.ndarray) -> float:
     """A gain that moves the poles by their own size: |a0(jρ)|/|a1(jρ)|, ρ = the largest pole."""
     roots = np.abs(np.roots(a0)) if a0.size > 1 else np.zeros(0)
@@ -224,15 +261,15 @@ def root_locus(loop: JointLoop, gain: str = "Kp", gains: np.ndarray | None = Non
         gains = np.geomspace(min(scale) / 100, max(scale) * 100, points)
     grid = np.unique(np.concatenate([[0.0], np.asarray(gains, dtype=float), special,
                                      [value] if value >= 0 else []]))
-    locus = ct.root_locus_map(ct.tf(a1, a0), grid[grid >= 0])
+    grid = grid[grid >= 0]
+    loci = locus_roots(a0, a1, grid)
     start, ends = np.roots(a0).astype(complex), np.roots(a1).astype(complex)
     excess = start.size - ends.size
     centroid = float((start.sum() - ends.sum()).real / excess) if excess > 0 else None
     angles = [180.0 * (2 * q + 1) / excess for q in range(excess)]
     # = closed_loop_poles(loop), except that a K_i locus keeps the integrator's pole when K_i = 0
     current = np.sort_complex(np.roots(np.polyadd(a0, value * a1)).astype(complex))
-    return RootLocus(gain, np.asarray(locus.gains, dtype=float), np.asarray(locus.loci),
-                     crossings, breakaways, start, ends, centroid, angles, current)
+    return RootLocus(gain, grid, loci, crossings, breakaways, start, ends, centroid, angles, current)
 
 
 def root_locus_kp(loop: JointLoop, gains: np.ndarray | None = None) -> RootLocus:

@@ -365,6 +365,37 @@ def test_root_locus_full_model_crossing_and_current() -> None:
         np.testing.assert_allclose(root_locus(pid, g).current, closed_loop_poles(pid), rtol=1e-12)
 
 
+@pytest.mark.parametrize("lp", [loop(structure="tacho", model="full", Kp=30.0), loop(structure="pid", Ki=300.0),
+                                loop(structure="pd", tau=2e-3), loop(structure="pid_error", Ki=200.0, tau=1e-3)],
+                         ids=["full", "pid", "pd-lead", "pid-error-lead"])
+@pytest.mark.parametrize("gain", ["Kp", "Kd"])
+def test_locus_roots_equal_python_control(lp: JointLoop, gain: str) -> None:
+    """Our batched locus has, row by row, the roots python-control's root_locus_map finds (an
+    independent computation: one np.roots per gain), and branches no less continuous: from one
+    gain to the next our matching moves the roots no farther in total than the greedy one."""
+    from app.analysis.joint_loop import characteristic_affine
+    from app.analysis.response import locus_roots
+
+    a0, a1 = characteristic_affine(lp, gain)
+    gains = np.concatenate([[0.0], np.geomspace(1e-3, 1e4, 120) * max(getattr(lp, gain), 1.0)])
+    ours = locus_roots(a0, a1, gains)
+    jump = lambda L: np.sum(np.abs(np.diff(L, axis=0)), axis=1)  # noqa: E731
+    theirs = np.asarray(ct.root_locus_map(ct.tf(a1, a0), gains).loci)
+    assert np.any(jump(theirs) > 0) and ours.shape == theirs.shape == (gains.size, a0.size - 1)
+    scale = np.max(np.abs(theirs), axis=1, keepdims=True)
+    assert np.all(np.abs(np.sort_complex(ours) - np.sort_complex(theirs)) <= 1e-7 * scale)
+    assert np.all(jump(ours) <= jump(theirs) * (1 + 1e-9) + 1e-9 * scale[1:, 0])
+
+
+def test_locus_roots_degree_drop_goes_to_infinity() -> None:
+    from app.analysis.response import locus_roots
+
+    # (1 − K) s² + 3 s + 2: at K = 1 one root leaves for infinity
+    out = locus_roots(np.array([1.0, 3.0, 2.0]), np.array([-1.0, 0.0, 0.0]), np.array([0.0, 0.5, 1.0]))
+    assert np.isinf(out[2]).sum() == 1 and np.isfinite(out[:2]).all()
+    assert out[2][np.isfinite(out[2])] == pytest.approx([-2.0 / 3.0])
+
+
 # --- Bode ------------------------------------------------------------------------------------
 @pytest.mark.parametrize("lp", [loop(structure="tacho", model="full"), loop(structure="pid", Ki=300.0),
                                 loop(structure="pd", tau=2e-3)], ids=["full", "pid", "pd-lead"])
