@@ -87,6 +87,12 @@ class Robot:
     def q_home(self) -> np.ndarray:
         return self.poses[self.home].copy()
 
+    def __reduce__(self):
+        """A robot travels to another process (a simulation worker) as its file and its motors:
+        the receiver loads the file (once: loading is cached) and puts these motors in. The
+        pinocchio model and the per-thread scratch space are rebuilt there, never pickled."""
+        return (_restore, (str(self.source), self.actuators))
+
     def with_actuators(self, actuators: Sequence[Actuator]) -> Robot:
         """The same links with other motors (e.g. a lesson's slider on r or K_m)."""
         other = replace(self, actuators=tuple(actuators))
@@ -187,6 +193,11 @@ class Robot:
 
 def _vec(x: Any) -> np.ndarray:
     return np.asarray(x, dtype=float)
+
+
+def _restore(source: str, actuators: tuple[Actuator, ...]) -> Robot:
+    base = _load(Path(source))
+    return base if actuators == base.actuators else base.with_actuators(actuators)
 
 
 def list_robots() -> list[str]:

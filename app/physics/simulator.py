@@ -170,7 +170,7 @@ class Simulator:
         # body (see the docstring). With z = [x, u]:
         #   τ_rhs = W z − f_c(q̇) − d,   x⁺ = M z + P q̈,
         # W z = c_u·u + c_i·i − B_imp·q̇, and from q̇⁺ = q̇ + h q̈, q⁺ = q + h q̇⁺,
-        # i⁺ = e_i·i + g_el·u − c_q·q̇⁺. Three small matrix products replace a dozen vector ops.
+        # i⁺ = e_i·i + g_el·u − c_q·q̇⁺. Two small matrix products replace a dozen vector ops.
         I = np.eye(n)
         Z = np.zeros((n, n))
         if voltage:
@@ -189,9 +189,12 @@ class Simulator:
         neg_lim = -lim
         blow2 = blowup**2
 
-        # z = [q, q̇, i, u] in one array; x, q, qd, held are views into it; x is logged in one row
-        z = np.zeros(4 * n)
+        # zq = [q, q̇, i, u, q̈] in one array: x, q, qd, held, acc are views into it. A step is then
+        # acc ← aba(…), x_log[k+1] ← [M P]·zq (written into the log), x ← x_log[k+1].
+        zq = np.zeros(5 * n)
+        z, acc = zq[:4 * n], zq[4 * n:]
         x, q, qd, held = z[:3 * n], z[:n], z[n:2 * n], z[3 * n:]
+        MP = np.hstack([M, P])
         q[:] = self.robot.q_home() if q0 is None else q0
         if qd0 is not None:
             qd[:] = qd0
@@ -201,7 +204,7 @@ class Simulator:
         N = n_steps + 1
         n_ctrl = n_steps // m + 1
         x_log = np.zeros((N, 3 * n))
-        u_log = np.zeros((n_ctrl, n))
+        x_log[0] = x
         demand_log = np.zeros((n_ctrl, n))
         # the reference and the measurement noise at every control sample, computed at once
         t_ctrl = np.arange(n_ctrl) * (m * h)
@@ -212,8 +215,9 @@ class Simulator:
         q_ref, _, _ = reference.sample(-h)
         controller.reset(n, (q_ref - q) * scale)
         stable, t_bad, last = True, None, n_steps
+        minimum, maximum, dot = np.minimum, np.maximum, np.dot
         for k in range(N):
-            if k % m == 0:  # controller sample, command held until the next one
+            if k % m == 0:  # controller sample, command held (clipped to the drive) until the next one
                 t = k * h
                 j = k // m
                 q_ref = ref_q[j]
@@ -222,17 +226,14 @@ class Simulator:
                     y += noise[j]
                 demand = controller.output(t, ref_y[j], ref_yd[j], y, qd * scale)
                 if feedforward is None:
-                    u = np.minimum(np.maximum(demand, neg_lim), lim)
-                    controller.commit(u)
+                    minimum(maximum(demand, neg_lim), lim, out=held)
+                    controller.commit(held)
                 else:  # the controller is told only its own share of what was applied
                     ff = ff_gain * feedforward(t, q, qd, q_ref)
                     demand = demand + ff
-                    u = np.minimum(np.maximum(demand, neg_lim), lim)
-                    controller.commit(u - ff)
-                u_log[j] = u
+                    minimum(maximum(demand, neg_lim), lim, out=held)
+                    controller.commit(held - ff)
                 demand_log[j] = demand
-                held[:] = u
-            x_log[k] = x
             if not x.dot(x) < blow2:  # |q|, |q̇| or |i| beyond bound; also catches NaN
                 stable, t_bad, last = False, k * h, k
                 break
@@ -241,10 +242,14 @@ class Simulator:
             # --- one step of the plant over [t, t + h) -------------------------------------
             tau_rhs = W.dot(z)
             if coulomb:
-                tau_rhs -= np.minimum(np.maximum(qd * k_f, tc_neg), tc_pos)
+                tau_rhs -= minimum(maximum(qd * k_f, tc_neg), tc_pos)
             if disturbance is not None:
                 tau_rhs -= disturbance(k * h, q, qd, q_ref)
-            x[:] = M.dot(z) + P.dot(aba(model, data, q, qd, tau_rhs))
+            acc[:] = aba(model, data, q, qd, tau_rhs)
+            nxt = x_log[k + 1]
+            dot(MP, zq, out=nxt)
+            x[:] = nxt
+        u_log = np.minimum(np.maximum(demand_log, neg_lim), lim)   # what was applied, as in the loop
         reason = "" if stable else "the motion diverged (the state [q, q̇, i] grew without bound)"
         end = last + 1
         rows = np.arange(end) // m            # the control sample acting at each step

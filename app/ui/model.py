@@ -218,11 +218,11 @@ class Simulation:
 
 def run_simulation(exp: JointStep) -> tuple[SimResult, float, dict]:
     """The nonlinear robot with its motors: (result, q just before the step, metrics). Tens of
-    milliseconds to a few tenths of a second (the arm first settles under its loops). A plain
-    function of a picklable experiment, so that it can run in another process (app.ui.simpool)."""
-    exp, loops = experiments.resolve(exp)
-    res, q_before = experiments.simulate(exp, loops)
-    return res, q_before, experiments.metrics(exp, res, q_before)
+    milliseconds to a few tenths of a second. The page runs it through app.ui.variants (with
+    its views' variants, in the simulation pool when there is one); this is the same run."""
+    from app.ui import variants
+
+    return variants.run(exp)
 
 
 def simulation(a: Analysis, res: SimResult, q_before: float, metrics: dict) -> Simulation:

@@ -120,9 +120,11 @@ class LabServer:
         if self.sim_processes > 0:
             from app.ui.simpool import SimPool
 
-            sims = SimPool(self.sim_processes, self.lessons_dir)
-            first = self.lessons[lesson_id]
-            warming = threading.Thread(target=sims.warm_up, args=(first.id, first.initial_values()), daemon=True)
+            from app.ui import model
+
+            sims = SimPool(self.sim_processes)
+            jobs = [(model.experiment(le, le.initial_values()), None) for le in self.lessons.values()]
+            warming = threading.Thread(target=sims.warm_up, args=(jobs,), daemon=True)
             warming.start()                    # the workers start while this process warms up
         if warm_up:
             self.warm_up()

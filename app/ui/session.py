@@ -15,8 +15,6 @@ from __future__ import annotations
 import contextlib
 import inspect
 from collections import deque
-from concurrent import futures
-from concurrent.futures.process import BrokenProcessPool
 import logging
 import threading
 import time
@@ -26,7 +24,7 @@ from typing import Any, Callable
 
 from app.lessons import Lesson, Slider
 from app.params import ParamError
-from app.ui import figures, model, scene
+from app.ui import figures, model, scene, variants
 from app.ui.views import PLOTS, VIEWS, View, ViewContext
 
 log = logging.getLogger("armlab.ui")
@@ -234,15 +232,19 @@ class Session:
                     self._set_status(f"Status: error · run {self.run}", 100.0)
 
     def compute(self, lesson_id: str, values: dict[str, float]) -> bool:
-        """Analyse, draw, simulate, draw; False when newer values made this one stale. With a
-        simulation pool, the simulation runs in another process while the linear views draw."""
+        """Analyse, draw, simulate, draw; False when newer values made this one stale. The
+        page's simulation and its views' variants go to one Batch: with a simulation pool they
+        run in other processes while the linear views draw."""
         if self.lesson is None or lesson_id != self.lesson.id:
             return False                                  # values of a lesson left meanwhile
         t0 = time.perf_counter()
         self._set_status(STATUS_COMPUTING, 10.0)
-        job = self.sims.submit(lesson_id, values) if self.sims is not None else None
+        exp = model.experiment(self.lesson, values)
+        batch = variants.Batch(self.sims, stale=lambda: self.inbox.pending() or self._closed)
         try:
-            a = model.analyse(model.experiment(self.lesson, values))
+            batch.submit([(exp, None)])
+            a = model.analyse(exp)
+            batch.submit([job for view in self._views for job in view.variants(a)])
             for view in self._views:
                 view.linear(a)
             self._show_j_eff(a)
@@ -250,41 +252,24 @@ class Session:
             if self.inbox.pending():
                 return False
             self._set_status(STATUS_COMPUTING, 50.0)
-            s = self._simulation(a, job)
-            if s is None:
+            if not batch.collect():
                 return False
+            s = model.simulation(a, *batch.result(exp))
         finally:
-            if job is not None:
-                job.cancel()                              # a no-op once it ran
+            batch.cancel()                                # no-ops once they ran
         t2 = time.perf_counter()
         self._sim_seconds = 0.5 * self._sim_seconds + 0.5 * (t2 - t1)
-        for view in self._views:
-            view.simulated(a, s)
+        with batch.drawing():
+            for view in self._views:
+                view.simulated(a, s)
         self.run += 1
         self.shown_values = dict(values)
         self._set_status(status_done(self.run), 100.0)
         self.client.flush()
         t3 = time.perf_counter()
-        self.stats.append({"linear": t1 - t0, "simulate": t2 - t1, "draw": t3 - t2, "total": t3 - t0})
+        self.stats.append({"linear": t1 - t0, "simulate": t2 - t1, "draw": t3 - t2, "total": t3 - t0,
+                           "jobs": len(batch.jobs)})
         return True
-
-    def _simulation(self, a, job) -> model.Simulation | None:
-        """The simulation of a (from the pool's job, else run here); None if newer values came."""
-        if job is None:
-            s = model.simulate(a)
-            return None if self.inbox.pending() else s
-        while True:
-            done, _ = futures.wait([job], timeout=0.01)
-            if done:
-                break
-            if self.inbox.pending() or self._closed:
-                return None
-        try:
-            res = job.result()
-        except BrokenProcessPool:                          # a worker died: do it here
-            log.warning("simulation worker died; simulating in the page's process")
-            return model.simulate(a)
-        return None if self.inbox.pending() else model.simulation(a, *res)
 
     def _show_j_eff(self, a) -> None:
         if self._j_eff_md is not None:

@@ -3,10 +3,11 @@
 Python runs one thread at a time: in one process, every student's simulation would queue behind
 the page work of all the others (and behind its own linear analysis). A small pool of worker
 processes runs the simulations on the other cores while the page's process analyses and draws;
-a session submits its simulation first, draws the linear views meanwhile, then collects it.
+a session submits its simulations first (app.ui.variants.Batch), draws the linear views
+meanwhile, runs itself those no worker has started, then collects the rest.
 
-Workers load the lessons themselves (robots hold per-thread scratch space and do not pickle):
-a job is (lesson id, slider values), looked up in the worker's own dictionary.
+A job is (experiment, loops), pickled: a robot travels as its file and motors, and each worker
+loads the file once (app.physics.robot.Robot.__reduce__).
 """
 from __future__ import annotations
 
@@ -16,59 +17,61 @@ import os
 import threading
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from pathlib import Path
-
-from app import LESSONS_DIR
 
 log = logging.getLogger("armlab.ui")
 
-_LESSONS: dict = {}
+
+def _init() -> None:
+    import app.ui.variants  # noqa: F401  (the imports, before the first job)
 
 
-def _init(lessons_dir: str) -> None:
-    from app.lessons import load_lessons
+def _run(exp, loops):
+    from app.ui import variants
 
-    _LESSONS.update(load_lessons(Path(lessons_dir)))
+    return variants.run(exp, loops)
 
 
-def _simulate(lesson_id: str, values: dict[str, float]):
-    from app.ui import model
-
-    return model.run_simulation(model.experiment(_LESSONS[lesson_id], values))
+def _warm(jobs) -> None:
+    for exp, loops in jobs:
+        _run(exp, loops)
 
 
 def default_processes() -> int:
-    """One worker per core but one (the page's process keeps a core), at most 4; none on a
-    machine of two cores or fewer, where a worker would only compete with the page's process."""
+    """One worker per core but one (the page's process keeps a core), at least one on a machine
+    of two cores (the page draws while the worker simulates), at most 4; none on one core."""
     cores = os.cpu_count() or 1
-    return 0 if cores <= 2 else min(4, cores - 1)
+    return 0 if cores < 2 else max(1, min(4, cores - 1))
 
 
 class SimPool:
-    def __init__(self, processes: int, lessons_dir: Path = LESSONS_DIR):
+    def __init__(self, processes: int):
         self.processes = processes
-        self._lessons_dir = str(lessons_dir)
         self._lock = threading.Lock()
         self._pool = self._new_pool()
 
     def _new_pool(self) -> ProcessPoolExecutor:
         # spawn: the page's process runs threads (viser, sessions); forking it is not safe
         return ProcessPoolExecutor(max_workers=self.processes, mp_context=multiprocessing.get_context("spawn"),
-                                   initializer=_init, initargs=(self._lessons_dir,))
+                                   initializer=_init)
 
-    def submit(self, lesson_id: str, values: dict[str, float]) -> Future:
+    def submit(self, exp, loops=None) -> Future:
+        """Simulate the job (app.ui.variants.run) in a worker."""
         with self._lock:
             try:
-                return self._pool.submit(_simulate, lesson_id, dict(values))
+                return self._pool.submit(_run, exp, loops)
             except (BrokenProcessPool, RuntimeError):      # a worker died: start afresh
                 log.warning("simulation pool broken; starting a new one")
                 self._pool.shutdown(wait=False, cancel_futures=True)
                 self._pool = self._new_pool()
-                return self._pool.submit(_simulate, lesson_id, dict(values))
+                return self._pool.submit(_run, exp, loops)
 
-    def warm_up(self, lesson_id: str, values: dict[str, float]) -> None:
-        """Start every worker (imports, lessons) and run one simulation on each."""
-        for f in [self.submit(lesson_id, values) for _ in range(self.processes)]:
+    def warm_up(self, jobs) -> None:
+        """Start every worker (imports, robot files) and run the jobs (say, every lesson's first
+        experiment) in each, so that no student pays for a first use."""
+        jobs = list(jobs)
+        with self._lock:
+            fs = [self._pool.submit(_warm, jobs) for _ in range(self.processes)]
+        for f in fs:
             f.result()
 
     def close(self) -> None:

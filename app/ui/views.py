@@ -1,8 +1,9 @@
 """The views a lesson can ask for (its `views:` list), by name: each builds its GUI or scene
 elements for one browser and redraws them from the page's data. No lesson-specific code here.
 
-A view is told twice per computation: `linear(a)` when the linear analysis is ready (at once),
-`simulated(a, s)` when the simulation is (a moment later). Plots are re-sent only when their
+A view is asked once per computation for the `variants(a)` it will draw (extra simulations),
+then told twice: `linear(a)` when the linear analysis is ready (at once), `simulated(a, s)`
+when the simulations are (a moment later). Plots are re-sent only when their
 JSON changed (plotly figures travel whole).
 """
 from __future__ import annotations
@@ -33,6 +34,13 @@ class ViewContext:
 
 
 class View:
+    def variants(self, a: Analysis) -> list:
+        """The other experiments this view will draw beside the page's own, as jobs of
+        app.ui.variants (variants.variant(a, field=value), or a resolved (exp, loops)): they are
+        simulated with the page's own run, in the simulation pool when there is one, and found
+        in simulated() through variants.simulation_of. Asked once per computation, at once."""
+        return []
+
     def linear(self, a: Analysis) -> None:
         """The linear analysis of new slider values is ready."""
 

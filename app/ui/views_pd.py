@@ -10,54 +10,27 @@
     error_vs_gain      ε_pos(K_p), ε_vel(K_p) of the course with simulated points
     ramp_error         ε(t) on the ramp θ* = θ̇₁ t (param rate) with the course's ε_vel
 
-Extra simulations (the other structure, the run without the filter, the ramp) run in
-simulated(), in the session's worker thread, through one small cache shared by the views (the
-ramp is simulated once for error_vs_gain and ramp_error).
+Extra simulations (the other structure, the run without the filter, the ramp) are named in
+variants() and simulated with the page's own run (app.ui.variants; the ramp is simulated once
+for error_vs_gain and ramp_error).
 """
 from __future__ import annotations
 
-import dataclasses
-import functools
 import math
 
 from app.analysis import linear
 from app.ui import figures_pd
 from app.ui.figures_pd import ERROR_STRUCTURES
-from app.ui.model import Analysis, Simulation, run_simulation, simulation, values_of
+from app.ui import variants
+from app.ui.model import Analysis, Simulation, values_of
 from app.ui.views import PlotView, View, ViewContext
 
 
 # --- extra simulations ---------------------------------------------------------------------
-def _key(exp) -> tuple:
-    """A hashable identity of an experiment: the robot's name and actuators and every field."""
-    fields = tuple((f.name, getattr(exp, f.name)) for f in dataclasses.fields(exp) if f.name != "robot")
-    return exp.robot.name, exp.robot.actuators, fields
-
-
-@functools.lru_cache(maxsize=32)
-def _run(key: tuple, exp_box: tuple):
-    return run_simulation(exp_box[0])
-
-
 def extra_simulation(a: Analysis, **changes) -> Simulation:
     """The analysed experiment with some fields changed (controller, tau, reference, …),
-    simulated here (cached: the same variant is simulated once)."""
-    exp = dataclasses.replace(a.exp, **changes)
-    res, q_before, metrics = _run(_key(exp), _Box(exp))
-    return simulation(a, res, q_before, metrics)
-
-
-class _Box(tuple):
-    """Carries the experiment past lru_cache without taking part in the key."""
-
-    def __new__(cls, exp):
-        return super().__new__(cls, (exp,))
-
-    def __hash__(self):
-        return 0
-
-    def __eq__(self, other):
-        return isinstance(other, _Box)
+    simulated: by the page's batch when the view named it in variants(), else here."""
+    return variants.simulation_of(a, *variants.variant(a, **changes))
 
 
 # --- the two structures ----------------------------------------------------------------------
@@ -71,6 +44,9 @@ class StructureCompareView(PlotView):
     def linear(self, a: Analysis) -> None:
         if self._last is None:
             self.show(figures_pd.structure_compare_spec(a, None, None))
+
+    def variants(self, a: Analysis) -> list:
+        return [variants.variant(a, controller=figures_pd.counterpart_controller(a.exp.controller))]
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         other = figures_pd.counterpart_controller(a.exp.controller)
@@ -98,6 +74,9 @@ class FilterView(PlotView):
     """The run as set (noise, τ) over the same run with τ = 0: what the filter saves."""
 
     title = "Voltage · derivative filter"
+
+    def variants(self, a: Analysis) -> list:
+        return [variants.variant(a, tau=0.0)] if a.loop.structure in ERROR_STRUCTURES and a.exp.tau > 0 else []
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         if a.loop.structure in ERROR_STRUCTURES and a.exp.tau > 0:
@@ -211,6 +190,9 @@ class ErrorVsGainView(PlotView):
         self._track(a)
         self.show(self._spec(a))
 
+    def variants(self, a: Analysis) -> list:
+        return [variants.variant(a, reference="ramp")] if self.ramp else []
+
     def simulated(self, a: Analysis, s: Simulation) -> None:
         self._track(a)
         kp = a.loop.Kp
@@ -229,6 +211,9 @@ def _final_error(s: Simulation) -> float | None:
 
 class RampErrorView(PlotView):
     title = "Ramp error"
+
+    def variants(self, a: Analysis) -> list:
+        return [variants.variant(a, reference="ramp")]
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         ramp = extra_simulation(a, reference="ramp")

@@ -40,7 +40,7 @@ VIEWS = {
 }
 PLOTS = ("pid_forms", "antiwindup_compare", "state_space_compare", "pole_map")
 
-from app.ui import figures_pid  # noqa: E402
+from app.ui import figures_pid, variants  # noqa: E402
 from app.ui.model import Analysis, Simulation  # noqa: E402
 from app.ui.views import PlotView, View, ViewContext  # noqa: E402
 
@@ -66,17 +66,21 @@ class PidFormsView(PlotView):
         self.folder.remove()
 
 
-def _run(a: Analysis, **changes) -> Simulation:
-    """The analysed experiment simulated again with fields changed that leave its loops alone
-    (e.g. the anti-windup), at the same slider values."""
-    return figures_pid.simulate_resolved(a, replace(a.exp, **changes), a.loops)
+def _same_loops(a: Analysis, **changes) -> tuple:
+    """The job: the analysed experiment with fields changed that leave its loops alone (e.g. the
+    anti-windup), at the same slider values."""
+    return replace(a.exp, **changes), a.loops
 
 
 class AntiwindupView(PlotView):
     title = "Anti-windup"
 
+    def variants(self, a: Analysis) -> list:
+        return [_same_loops(a, antiwindup=kind) for kind in ANTIWINDUP if kind != a.exp.antiwindup]
+
     def simulated(self, a: Analysis, s: Simulation) -> None:
-        runs = {kind: s if kind == a.exp.antiwindup else _run(a, antiwindup=kind) for kind in ANTIWINDUP}
+        runs = {kind: s if kind == a.exp.antiwindup else variants.simulation_of(a, *_same_loops(a, antiwindup=kind))
+                for kind in ANTIWINDUP}
         self.show(figures_pid.antiwindup_spec(a, runs))
 
 
@@ -88,9 +92,12 @@ def _designs(a: Analysis) -> dict:
 class StateSpaceCompareView(PlotView):
     title = "Three designs"
 
+    def variants(self, a: Analysis) -> list:
+        return [(d.exp, d.loops) for kind, d in _designs(a).items() if kind != a.exp.controller]
+
     def simulated(self, a: Analysis, s: Simulation) -> None:
         ds = _designs(a)
-        runs = {kind: s if kind == a.exp.controller else figures_pid.simulate_resolved(a, d.exp, d.loops)
+        runs = {kind: s if kind == a.exp.controller else variants.simulation_of(a, d.exp, d.loops)
                 for kind, d in ds.items()}
         self.show(figures_pid.state_space_spec(a, ds, runs))
 

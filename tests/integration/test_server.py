@@ -241,24 +241,43 @@ def test_free_port_is_used_as_asked():
         lab.stop()
 
 
-def test_simulations_in_worker_processes_give_the_same_result():
-    """The pool path (default on machines with more than two cores) against the in-thread one."""
+@pytest.mark.parametrize("lesson", ["geared-joint", "pid", "state-space", "accuracy", "pd-tacho"])
+def test_simulations_in_worker_processes_give_the_same_page(lesson, monkeypatch):
+    """The pool path (the default on two cores or more) against the in-thread one: the same
+    figures, byte for byte. In-thread, no view simulates while drawing: every extra run a view
+    draws (other structure, ramp, anti-windups, designs) was named in its variants() and
+    simulated with the page's own."""
+    from app.ui import variants
     from app.ui.wsclient import LabClient
 
+    undeclared = []
+    real = variants.run
+
+    def run(exp, loops=None):
+        if getattr(variants._current, "batch", None) is not None:
+            undeclared.append(exp.controller)
+        return real(exp, loops)
+
+    monkeypatch.setattr(variants, "run", run)
     out = {}
     for procs in (1, 0):
-        lab = LabServer(sim_processes=procs).start("geared-joint", port=free_port(), warm_up=False)
+        variants.RESULTS.clear()
+        lab = LabServer(sim_processes=procs).start(lesson, port=free_port(), warm_up=False)
         try:
             assert (lab.sims is not None) == (procs > 0)
             with LabClient(lab.url) as c:
                 c.wait_status(1, timeout=60)
-                c.set_slider("K_p", 30.0)
-                c.wait_status(2, timeout=60)
                 (session,) = lab.sessions.values()
-                out[procs] = plot(c, "Step response")
-                assert session.shown_values["Kp"] == 30.0
+                spec = session.lesson.sliders[0]
+                value = round(spec.clamp(spec.initial + 3 * spec.step) / spec.scale, 9)
+                c.set_slider(spec.label, value)
+                c.wait_status(2, timeout=60)
+                out[procs] = c.plots()
+                assert session.shown_values[spec.name] == pytest.approx(value * spec.scale)
+                assert session.errors == 0
         finally:
             lab.stop()
-    for name in ("simulated robot", "linear model", "voltage v"):
-        for a, b in zip(trace(out[1], name), trace(out[0], name)):
-            np.testing.assert_array_equal(a, b)
+    assert undeclared == []
+    assert out[1].keys() == out[0].keys() and len(out[0]) >= 3
+    for title in out[0]:
+        assert out[1][title] == out[0][title], title
