@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
+from app.analysis import poly
 from app.analysis.routh import RouthResult, routh_array
 from app.physics.motor import Actuator
 
@@ -74,16 +75,16 @@ class JointLoop:
 
 # --- polynomials -----------------------------------------------------------------------------
 def _trim(p: np.ndarray) -> np.ndarray:
-    p = np.trim_zeros(np.atleast_1d(np.asarray(p, dtype=float)), "f")
+    p = poly.trim(p, "f")
     return p if p.size else np.zeros(1)
 
 
 def _add(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return _trim(np.polyadd(a, b))
+    return _trim(poly.add(a, b))
 
 
 def _mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return _trim(np.polymul(a, b))
+    return _trim(poly.mul(a, b))
 
 
 def _frozen(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -121,10 +122,10 @@ def _controller_gains(Kp: float, Kd: float, Ki: float, structure: str, tau: floa
     filt = np.array([tau, 1.0])
     pi = np.array([Kp, Ki]) if integrator else np.array([Kp])
     d = np.array([Kd, 0.0, 0.0]) if integrator else np.array([Kd, 0.0])
-    c_y = np.polyadd(np.polymul(pi, filt), d)
-    c_d = np.polymul(np.array([1.0, 0.0]) if integrator else np.array([1.0]), filt)
+    c_y = poly.add(poly.mul(pi, filt), d)
+    c_d = poly.mul(np.array([1.0, 0.0]) if integrator else np.array([1.0]), filt)
     if structure in ("tacho", "pid"):  # derivative on the measurement only (tau is 0 there)
-        c_r = np.polymul(pi, filt)
+        c_r = poly.mul(pi, filt)
     else:
         c_r = c_y
     return c_y, c_r, c_d
@@ -151,7 +152,7 @@ def characteristic_affine(loop: JointLoop, gain: str) -> tuple[np.ndarray, np.nd
     unit_gains = {k: (1.0 if k == gain else 0.0) for k in gains}
     rest, _, c_d = _controller_gains(**rest_gains, structure=loop.structure, tau=loop.tau, integrator=integrator)
     unit, _, _ = _controller_gains(**unit_gains, structure=loop.structure, tau=loop.tau, integrator=integrator)
-    return _frozen(_add(np.polymul(c_d, dn), np.polymul(rest, n)), _mul(unit, n))
+    return _frozen(_add(poly.mul(c_d, dn), poly.mul(rest, n)), _mul(unit, n))
 
 
 # --- transfer functions ----------------------------------------------------------------------
@@ -175,7 +176,7 @@ def characteristic_polynomial(loop: JointLoop) -> np.ndarray:
     """
     n, dn, _ = _plant_polys(loop)
     c_y, _, c_d = _controller(loop, loop.integrating)
-    return _frozen(_add(np.polymul(c_d, dn), np.polymul(c_y, n)))[0]
+    return _frozen(_add(poly.mul(c_d, dn), poly.mul(c_y, n)))[0]
 
 
 @functools.lru_cache(maxsize=_CACHE)
@@ -278,8 +279,8 @@ def axis_crossings(loop: JointLoop, gain: str = "Kp") -> list[tuple[float, float
         out.append((float(-np.polyval(a0, 0.0) / np.polyval(a1, 0.0)) + 0.0, 0.0))  # no −0.0
     r0, i0 = _jw_parts(a0)
     r1, i1 = _jw_parts(a1)
-    h = np.polysub(np.polymul(i0, r1), np.polymul(r0, i1))
-    h = np.trim_zeros(np.trim_zeros(h, "f"), "b")  # roots x = 0 are the ω = 0 case above
+    h = poly.sub(poly.mul(i0, r1), poly.mul(r0, i1))
+    h = poly.trim(h, "fb")  # roots x = 0 are the ω = 0 case above
     for x in (np.roots(h) if h.size > 1 else []):
         if x.real <= 0 or abs(x.imag) > 1e-9 * abs(x):
             continue

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
+from app.analysis import poly
 from app.analysis.joint_loop import (
     JointLoop,
     characteristic_affine,
@@ -120,8 +121,8 @@ class BodeData:
 
 
 def _count_origin_roots(p: np.ndarray) -> int:
-    p = np.trim_zeros(np.asarray(p, dtype=float), "f")
-    return p.size - np.trim_zeros(p, "b").size
+    p = poly.trim(p, "f")
+    return p.size - poly.trim(p, "b").size
 
 
 def bode_data(loop: JointLoop, omega: np.ndarray | None = None) -> BodeData:
@@ -189,8 +190,7 @@ class RootLocus:
 
 
 def _breakaways(a0: np.ndarray, a1: np.ndarray) -> list[tuple[float, float]]:
-    b = np.polysub(np.polymul(np.polyder(a0), a1), np.polymul(a0, np.polyder(a1)))
-    b = np.trim_zeros(b, "f")
+    b = poly.trim(poly.sub(poly.mul(np.polyder(a0), a1), poly.mul(a0, np.polyder(a1))), "f")
     out = []
     for s in (np.roots(b) if b.size > 1 else []):
         if abs(s.imag) > 1e-9 * max(abs(s), 1e-300):
@@ -211,7 +211,7 @@ def locus_roots(a0: np.ndarray, a1: np.ndarray, gains: np.ndarray) -> np.ndarray
     whose degree drops (a0 + K a1 loses its leading term) gets its missing roots at ∞, as there."""
     from scipy.optimize import linear_sum_assignment
 
-    a0, a1 = np.trim_zeros(np.asarray(a0, float), "f"), np.trim_zeros(np.asarray(a1, float), "f")
+    a0, a1 = poly.trim(a0, "f"), poly.trim(a1, "f")
     deg = a0.size - 1
     gains = np.asarray(gains, dtype=float)
     if deg < 1:
@@ -268,7 +268,7 @@ def root_locus(loop: JointLoop, gain: str = "Kp", gains: np.ndarray | None = Non
     centroid = float((start.sum() - ends.sum()).real / excess) if excess > 0 else None
     angles = [180.0 * (2 * q + 1) / excess for q in range(excess)]
     # = closed_loop_poles(loop), except that a K_i locus keeps the integrator's pole when K_i = 0
-    current = np.sort_complex(np.roots(np.polyadd(a0, value * a1)).astype(complex))
+    current = np.sort_complex(np.roots(poly.add(a0, value * a1)).astype(complex))
     return RootLocus(gain, grid, loci, crossings, breakaways, start, ends, centroid, angles, current)
 
 

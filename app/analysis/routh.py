@@ -9,6 +9,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from app.analysis import poly
+
 # An entry of the array counts as zero when it is below this fraction of the two products it
 # is the difference of (the cancellation error is a few machine epsilons of those products).
 _ZERO_RTOL = 1e-9
@@ -37,7 +39,7 @@ class RouthResult:
 
 
 def routh_array(coeffs: np.ndarray) -> RouthResult:
-    c = np.trim_zeros(np.asarray(coeffs, dtype=float), "f")
+    c = poly.trim(coeffs, "f")
     if c.size < 2:
         raise ValueError(f"Routh test needs a polynomial of degree >= 1, got {coeffs!r}")
     if c[0] < 0:
