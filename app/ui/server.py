@@ -84,7 +84,7 @@ class LabServer:
     """Loads and checks every lesson at construction (a malformed file raises LessonError)."""
 
     def __init__(self, lessons_dir: Path = LESSONS_DIR, sim_processes: int | None = None):
-        """sim_processes: worker processes for the simulations (None: one per core but one;
+        """sim_processes: worker processes for the simulations (None: simpool.default_processes();
         0: simulate in the sessions' own threads)."""
         from app.ui.simpool import default_processes
 

@@ -281,3 +281,30 @@ def test_simulations_in_worker_processes_give_the_same_page(lesson, monkeypatch)
     assert out[1].keys() == out[0].keys() and len(out[0]) >= 3
     for title in out[0]:
         assert out[1][title] == out[0][title], title
+
+
+def test_a_dead_simulation_worker_is_replaced():
+    """A worker process killed under the page: the computation still completes (its job done in
+    the server's process), no error reaches the student, and the next one uses a new worker."""
+    import os
+    import signal
+
+    from app.ui.wsclient import LabClient
+
+    lab = LabServer(sim_processes=1).start("pid", port=free_port(), warm_up=False)
+    try:
+        with LabClient(lab.url) as c:
+            c.wait_status(1, timeout=60)
+            (session,) = lab.sessions.values()
+            (pid,) = list(lab.sims._pool._processes)          # noqa: SLF001  (the one worker)
+            os.kill(pid, signal.SIGKILL)
+            wait_until(lambda: not lab.sims._pool._processes or pid not in lab.sims._pool._processes
+                       or not lab.sims._pool._processes[pid].is_alive(), what="the worker to die")
+            for run, kp in ((2, 21.0), (3, 22.0)):
+                c.set_slider("K_p", kp)
+                c.wait_status(run, timeout=60)
+                assert session.shown_values["Kp"] == kp
+            assert session.errors == 0
+            assert pid not in lab.sims._pool._processes
+    finally:
+        lab.stop()
