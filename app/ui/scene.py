@@ -3,6 +3,14 @@ forward kinematics (a few µs), and a replay thread that plays a simulated q(t) 
 
 Posing sets each link frame's position/orientation directly (two small messages per link that
 moved), instead of re-running a URDF loader's kinematics per frame.
+
+What the browser pays: every scene message makes viser's client render the 3D view continuously
+for the next 250 ms, and in software GL (SwiftShader, no GPU) one frame of the PUMA costs
+~30 ms of the page's main thread, the time plotly needs to redraw a chart. So a link is re-sent
+only when it moved by more than a fraction of a pixel, the first pose of a replay leaves in a
+message batch of its own (after the figures of the same computation, which then draw at once
+instead of waiting for a 3D frame), and the default lights cast no shadows (the shadow maps
+were ~40 % of a PUMA frame; the arm is lit the same, by the lights and the environment map).
 """
 from __future__ import annotations
 
@@ -21,7 +29,9 @@ HOLD_START_S = 0.6         # the arm rests at the start pose before each replay 
 HOLD_END_S = 1.2           # … and at the end pose after it
 LABEL_EVERY = 4            # the clock label changes at REPLAY_FPS / 4 (text costs the browser more)
 REPLAYS = 8                # then it stays at the end pose (an idle tab costs nothing)
-_MOVED = 1e-7              # a link is re-sent when its pose changed by more than this
+FIRST_FRAME_DELAY_S = 0.05 # the first pose of a replay waits this long (> viser's 1/60 s batch)
+_MOVED = 5e-4              # a link is re-sent when an entry of its pose (m, or rotation) changed
+                           # by more: 0.5 mm, well under a pixel at the zoom that frames an arm
 
 
 def _wxyz(R: np.ndarray) -> np.ndarray:
@@ -58,6 +68,7 @@ class ArmScene:
         self.robot, self.joint, self.root = robot, joint, root
         self._visits = visits
         self._scene = scene
+        scene.configure_default_lights(enabled=True, cast_shadow=False)
         self._handles = []
         self._frames: dict[str, object] = {}
         self._last: dict[str, np.ndarray] = {}
@@ -211,6 +222,8 @@ class Replay:
     def _play(self, t: np.ndarray, Q: np.ndarray, label) -> None:
         """Returns as soon as a new track or stop() arrives."""
         period = 1.0 / REPLAY_FPS
+        if self._wake.wait(FIRST_FRAME_DELAY_S):
+            return
         for _ in range(REPLAYS):
             self._frame(Q, 0, label)
             if self._wake.wait(HOLD_START_S):
