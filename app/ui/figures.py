@@ -69,15 +69,25 @@ def _note(text: str, y: float = 0.98, color: str = RED, x: float = 0.99, xanchor
             "bgcolor": "rgba(255,255,255,0.85)"}
 
 
-def _thin(*arrays: np.ndarray, n: int = MAX_POINTS) -> list[np.ndarray]:
-    stride = max(1, math.ceil(len(arrays[0]) / n))
-    out = []
-    for a in arrays:
-        b = a[::stride]
-        if len(a) and (len(a) - 1) % stride:
-            b = np.append(b, a[-1])
-        out.append(b)
-    return out
+def _thin(x: np.ndarray, *ys: np.ndarray, n: int = MAX_POINTS) -> list[np.ndarray]:
+    """[x, *ys] at the samples worth drawing: all of them when there are at most n; else, in
+    each of n / (2 len(ys)) runs of consecutive samples, the one where each y is smallest and
+    the one where it is largest, and the first and last samples. Every point drawn is a
+    computed sample and every peak, overshoot and spike is drawn exactly (a stride would step
+    over a one-sample spike); a run spans ~2 px of a chart, so the line looks the same as with
+    every sample."""
+    m = len(x)
+    if m <= n:
+        return [x, *ys]
+    runs = max(1, n // (2 * max(1, len(ys))))
+    size = math.ceil(m / runs)
+    starts = np.arange(runs) * size
+    picked = [np.array([0, m - 1])]
+    for y in ys or (x,):
+        blocks = np.pad(np.asarray(y, dtype=float), (0, runs * size - m), mode="edge").reshape(runs, size)
+        picked += [starts + blocks.argmin(axis=1), starts + blocks.argmax(axis=1)]
+    idx = np.unique(np.minimum(np.concatenate(picked), m - 1))
+    return [np.asarray(a)[idx] for a in (x, *ys)]
 
 
 def _bounded(t: np.ndarray, y: np.ndarray, bound: float) -> tuple[np.ndarray, np.ndarray, bool]:

@@ -82,10 +82,12 @@ def motor_speed_step_spec(an: Analysis) -> dict:
     no_emf = speed_without_back_emf(act, J, c.t)
     keep = no_emf <= top
     cut = int(np.argmin(keep)) if not keep.all() else len(keep)
+    t_full, full = _thin(t_ms, c.speed_full)
+    t_red, red = _thin(t_ms, c.speed_reduced)
     data = [
-        {"type": "scatter", "x": _thin(t_ms)[0], "y": _thin(c.speed_full)[0], "mode": "lines",
+        {"type": "scatter", "x": t_full, "y": full, "mode": "lines",
          "name": "full model (R, L)", "line": {"color": BLUE, "width": 2.5}},
-        {"type": "scatter", "x": _thin(t_ms)[0], "y": _thin(c.speed_reduced)[0], "mode": "lines",
+        {"type": "scatter", "x": t_red, "y": red, "mode": "lines",
          "name": "reduced model (L = 0, B_eff)", "line": {"color": ORANGE, "width": 2.5, "dash": "dash"}},
         {"type": "scatter", "x": t_ms[:cut + 1], "y": np.minimum(no_emf[:cut + 1], top),
          "mode": "lines", "name": "without back-emf (K_b = 0)", "line": {"color": GREY, "width": 1.8, "dash": "dot"}},

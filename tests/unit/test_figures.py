@@ -185,6 +185,37 @@ def test_readout_reports_the_analysis(lesson):
     assert "—" in figures.readout(a, None) or "…" in figures.readout(a, None)
 
 
+def test_thinning_keeps_every_extreme_and_draws_only_samples():
+    t = np.linspace(0.0, 1.5, 1501)
+    y = np.exp(-3 * t) * np.sin(40 * t)
+    y[777] = 5.0                                  # a one-sample spike (a derivative kick)
+    v = -np.cos(7 * t)
+    x2, y2, v2 = figures._thin(t, y, v, n=500)
+    assert len(x2) <= 502 and np.all(np.diff(x2) > 0)
+    idx = np.searchsorted(t, x2)
+    np.testing.assert_array_equal(t[idx], x2)     # every point drawn is a sample
+    np.testing.assert_array_equal(y[idx], y2)
+    np.testing.assert_array_equal(v[idx], v2)
+    assert (x2[0], x2[-1]) == (t[0], t[-1])
+    assert y2.max() == y.max() == 5.0 and y2.min() == y.min() and v2.max() == v.max() and v2.min() == v.min()
+    # in every run of consecutive samples, the extremes of each curve are drawn
+    size = math.ceil(len(t) / (500 // 4))
+    for k in range(0, len(t), size):
+        for full, drawn in ((y, y2), (v, v2)):
+            block = full[k:k + size]
+            assert block.max() in drawn and block.min() in drawn
+    ts, ys = t[:100], y[:100]
+    assert all(a is b for a, b in zip(figures._thin(ts, ys, n=500), (ts, ys)))   # short: as it is
+
+
+def test_step_figure_draws_the_simulated_overshoot_exactly(lesson):
+    a = analysis(lesson, Kd=0.02)                 # underdamped: a clear overshoot
+    s = model.simulate(a)
+    sim, volt = trace(figures.step_response(a, s), "simulated robot"), trace(figures.step_response(a, s), "voltage v")
+    assert len(s.t) > figures.MAX_POINTS >= len(sim.x) - 2
+    assert max(sim.y) == s.theta.max() and min(volt.y) == s.v.min() and max(volt.y) == s.v.max()
+
+
 def test_figure_json_is_small_enough_to_resend(lesson):
     a = analysis(lesson)
     s = model.simulate(a)

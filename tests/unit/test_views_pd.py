@@ -109,7 +109,10 @@ def test_structure_compare_predictions_match_python_control(lessons):
     for loop in figures_pd.pd_and_tacho(a):
         tr = trace(spec, f"{figures_pd.STRUCTURE_NAME[loop.structure]} · linear")
         t = np.asarray(tr["x"])
-        _, y = ct.step_response(linear.closed_loop_reference(loop), T=t)
+        idx = np.searchsorted(a.t, t)
+        np.testing.assert_array_equal(a.t[idx], t)        # drawn at computed times (min/max thinned)
+        _, y = ct.step_response(linear.closed_loop_reference(loop), T=a.t)
+        y = np.asarray(y)[idx]
         eps = linear.eps_pos(loop, a.d0)
         assert np.max(np.abs(np.asarray(tr["y"]) - (a.exp.step * y - eps))) < 1e-6 * a.exp.step
 
