@@ -1,6 +1,6 @@
 """What a student waits for, measured in headless Chromium.
 
-    python bench/browser.py [--n 50] [--lesson ID] [--slider LABEL]
+    python bench/browser.py [--n 50] [--lesson ID | --all] [--slider LABEL]
 
 - `time_to_ready(argv)`: seconds from starting `armlab serve` (a subprocess) until its page is
   ready in the browser (connected, status "up to date", charts drawn, scene mounted).
@@ -92,8 +92,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--n", type=int, default=50, help="slider steps timed")
     ap.add_argument("--ready-repeat", type=int, default=3, help="server starts timed")
     ap.add_argument("--lesson", help="lesson id (default: the server's default lesson)")
+    ap.add_argument("--all", action="store_true", help="the e2e latency of every lesson in turn (no server starts)")
     ap.add_argument("--slider", help="slider label (default: the first slider)")
     args = ap.parse_args(argv)
+    if args.all:
+        from app.lessons import load_lessons
+
+        for lesson_id in load_lessons():
+            with B.ServeProcess([*B.serve_argv(), "--lesson", lesson_id]) as srv:
+                ms = [x * 1000 for x in e2e_latency(srv.url, n=args.n, slider=args.slider)]
+            print(f"{lesson_id:<18} e2e latency, n={len(ms)}: p50 {percentile(ms, 50):4.0f} ms, "
+                  f"p95 {percentile(ms, 95):4.0f} ms, max {max(ms):4.0f} ms", flush=True)
+        return 0
     extra = ["--lesson", args.lesson] if args.lesson else []
 
     ready, url = [], []
