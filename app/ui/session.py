@@ -40,6 +40,16 @@ LAYOUTS = ((1800, 400, 640), (1500, 380, 560), (0, 360, 500))   # (from width, l
 def column_widths(window_width: int) -> tuple[int, int]:
     return next((left, right) for w, left, right in LAYOUTS if window_width >= w)
 STORAGE_KEY = "armlab.lesson"
+# viser's camera moves on the arrow, Page and WASD keys wherever they are pressed except in a
+# text field (its document-level keydown listener), so arrow keys on a focused slider also
+# turned the 3D view (and kept the software renderer busy for a quarter of a second per press).
+# This one listener on <body> lets a key pressed on a slider reach the slider (React handles it
+# below <body>) but not the camera (on the document, above). Static page code of ours, run
+# once per page; nothing the browser sends is evaluated anywhere.
+SLIDER_KEYS_GUARD = (
+    '<img alt="" src="data:," style="display:none" onerror="if(!window.__armlabKeysGuard){'
+    "window.__armlabKeysGuard=1;document.body.addEventListener('keydown',function(e){"
+    "var t=e.target;if(t&amp;&amp;t.closest&amp;&amp;t.closest('[role=slider]'))e.stopPropagation();});}\">")
 STATUS_COMPUTING = "Status: computing…"
 SLOW_SIMULATION_S = 0.15    # a simulation expected to take longer gets the prediction drawn first
 
@@ -175,6 +185,7 @@ class Session:
         self.nav = gui.add_button_group("", options=("◀ Previous", "Next ▶"))
         self.status = gui.add_markdown(STATUS_COMPUTING)
         self.progress = gui.add_progress_bar(0.0, animated=True)
+        self.keys_guard = gui.add_html(SLIDER_KEYS_GUARD)
 
         @self.picker.on_update
         @self.guarded

@@ -167,6 +167,9 @@ def test_slider_moves_the_step_response(open_page, lab, screenshot_dir):
     thumb = B.slider(page, spec.label)
     v0 = float(thumb.get_attribute("aria-valuenow"))
     assert v0 == pytest.approx(spec.initial / spec.scale)
+    camera = "() => { const c = window.__viserMutable.cameraControl; const p = c.getPosition(); const t = c.getTarget();"\
+             " return [p.x, p.y, p.z, t.x, t.y, t.z]; }"
+    cam0 = page.evaluate(camera)
     thumb.focus()
     page.keyboard.press("ArrowRight")
     run1 = wait_ready(page, run=run + 1)
@@ -174,6 +177,9 @@ def test_slider_moves_the_step_response(open_page, lab, screenshot_dir):
     assert float(thumb.get_attribute("aria-valuenow")) == pytest.approx(v0 + spec.step / spec.scale, abs=1e-9)
     after = step_plot(page)
     assert max_change(before, after) > 1e-6, "the step response did not change when K_p moved"
+    # the arrow key moved the slider only: viser's camera keys must not turn the 3D view as well
+    page.wait_for_timeout(300)
+    assert page.evaluate(camera) == pytest.approx(cam0, abs=1e-9), "an arrow key on a slider moved the 3D camera"
     B.dismiss_notifications(page)
     page.screenshot(path=str(screenshot_dir / f"{lesson.id}-Kp-moved.png"))
 
