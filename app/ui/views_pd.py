@@ -170,6 +170,8 @@ class ErrorVsGainView(PlotView):
         super().__init__(ctx)
         self._range = _kp_range(ctx)
         self.ramp = ramp
+        self._slow = ctx.simulation_is_slow
+        self._drawn = False
         self._setting: tuple | None = None
         self.points_pos: dict[float, float] = {}
         self.points_vel: dict[float, float] = {}
@@ -187,8 +189,12 @@ class ErrorVsGainView(PlotView):
             self._setting, self.points_pos, self.points_vel = setting, {}, {}
 
     def linear(self, a: Analysis) -> None:
+        """The curves at once only when the simulated points will take a while (or nothing is
+        drawn yet): otherwise the chart is drawn once, with them (as StepResponseView does)."""
         self._track(a)
-        self.show(self._spec(a))
+        if not self._drawn or self._slow():
+            self.show(self._spec(a))
+            self._drawn = True
 
     def variants(self, a: Analysis) -> list:
         return [variants.variant(a, reference="ramp")] if self.ramp else []
