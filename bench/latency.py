@@ -8,8 +8,9 @@ speaks viser's protocol, app/ui/wsclient.py):
   that computation sent (linear views, simulation, step response, readout, exercises);
 - inside the session: slider → linear figures sent (root loci, Bode, prediction, readout), the
   simulation, the drawing of its results;
-- baseline, measured in the same run: the same computation called directly, without a server
-  (model.analyse + model.simulate + building every figure), so the ratio says what the server adds;
+- baseline, measured in the same run: the page's computation called directly in one thread,
+  without a server or a pool (model.analyse, the page's simulation and every variant its views
+  draw, the step / locus / Bode figures), so the ratio says what the server and the pool change;
 - a class: --students sessions moving their slider at the same moment (each one's round trip).
 Both with the simulations in a worker process and in the session's own thread.
 
@@ -73,6 +74,9 @@ def values_for(spec, n: int) -> list[float]:
     return out
 
 
+BASELINE = "baseline: analysis, every simulation, 4 figures, one thread"
+
+
 def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int | None = None,
                 baseline: bool = True) -> dict[str, list[float]]:
     model._locus.cache_clear()              # each configuration starts cold
@@ -94,27 +98,34 @@ def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int |
             stats = list(session.stats)[-n:]
             lesson = session.lesson
             values = dict(session.values)
+            views = session.views
     finally:
         lab.stop()
     out = {"round trip (slider sent → all figures received)": round_trip,
            "  in the session: all figures sent": [s["total"] for s in stats],
            "  in the session: linear figures sent": [s["linear"] for s in stats],
-           "  in the session: then waiting for the simulation": [s["simulate"] for s in stats],
-           "  in the session: then drawing it": [s["draw"] for s in stats]}
+           "  in the session: then waiting for the simulations": [s["simulate"] for s in stats],
+           "  in the session: then drawing them": [s["draw"] for s in stats]}
     if baseline:
+        from app.ui import variants
+
         times = []
         model._locus.cache_clear()
         for v in values_for(spec, n):      # the same values again: the same cache hits and misses
             values[spec.name] = v * spec.scale
+            variants.RESULTS.clear()
             t0 = time.perf_counter()
-            a = model.analyse(model.experiment(lesson, values))
-            s = model.simulate(a)
+            exp = model.experiment(lesson, values)
+            a = model.analyse(exp)
+            s = model.simulation(a, *variants.run(exp))
+            for job in {variants.key(*j): j for view in views for j in view.variants(a)}.values():
+                variants.run(*job)
             for fig in (figures.step_response_spec(a, s), figures.root_locus_spec(a, "Kp"),
                         figures.root_locus_spec(a, "Kd"), figures.bode_spec(a)):
                 figures.to_json(fig)
             figures.readout(a, s)
             times.append(time.perf_counter() - t0)
-        out["baseline: the same work, no server, one thread"] = times
+        out[BASELINE] = times
     return out
 
 
@@ -187,7 +198,7 @@ def main(argv: list[str] | None = None) -> int:
                          "  in the session: linear figures sent"):
                 print(f"  {lesson_id:<18} " + show(name.strip(), res[name]))
             rt = statistics.median(res["round trip (slider sent → all figures received)"])
-            base = statistics.median(res["baseline: the same work, no server, one thread"])
+            base = statistics.median(res[BASELINE])
             print(f"  {lesson_id:<18} ratio round trip / baseline (medians): {rt / base:.2f}")
         return 0
 
@@ -202,7 +213,7 @@ def main(argv: list[str] | None = None) -> int:
             print("  " + show(name, xs))
         rt = statistics.median(res["round trip (slider sent → all figures received)"])
         if procs == 0:
-            base = statistics.median(res["baseline: the same work, no server, one thread"])
+            base = statistics.median(res[BASELINE])
             print(f"  ratio round trip / baseline (medians): {rt / base:.2f}")
 
     if args.students > 1:
