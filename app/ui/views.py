@@ -215,3 +215,5 @@ from app.ui import views_pd  # noqa: E402
 VIEWS.update(views_pd.VIEWS_PD); PLOTS += views_pd.PLOTS_PD  # noqa: E702
 from app.ui import views_joint  # noqa: E402  (motor models, J_eff and coupling; uses View/PlotView above)
 VIEWS.update(views_joint.VIEWS); PLOTS += views_joint.PLOTS  # noqa: E702
+from app.ui import views_diagram  # noqa: E402  (the loop's block diagram; uses PlotView above)
+VIEWS.update(views_diagram.VIEWS); PLOTS += views_diagram.PLOTS  # noqa: E702

@@ -1,0 +1,33 @@
+"""The block diagram of the lesson's loop (view "block_diagram"), drawn from its experiment by
+app/ui/figures_diagram.py. It depends on the loop's structure alone, so it is sent once and again
+only when the structure changes (e.g. the anti-windup choice), never when a gain moves.
+Registered in app/ui/views.py (VIEWS, PLOTS)."""
+from __future__ import annotations
+
+from typing import Callable
+
+from app.ui import figures_diagram as fd
+from app.ui.model import Analysis
+from app.ui.views import PlotView, View, ViewContext
+
+
+class BlockDiagramView(PlotView):
+    title = "Block diagram"
+
+    def __init__(self, ctx: ViewContext):
+        super().__init__(ctx)
+        self.handle.aspect = fd.ASPECT          # wider than high, unlike the other charts
+        lesson = ctx.lesson
+        # what the student can change: an optional part behind a slider is drawn even at 0
+        self.adjustable = frozenset(s.name for s in lesson.sliders) | frozenset(c.name for c in lesson.choices)
+        self.structure: fd.Structure | None = None
+
+    def linear(self, a: Analysis) -> None:
+        st = fd.structure_of(a, self.adjustable)
+        if st != self.structure:
+            self.show(fd.block_diagram_spec(st))
+            self.structure = st
+
+
+VIEWS: dict[str, Callable[[ViewContext], View]] = {"block_diagram": BlockDiagramView}
+PLOTS = ("block_diagram",)
