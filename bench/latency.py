@@ -2,8 +2,8 @@
 
     python bench/latency.py [--n 50] [--lesson ID] [--slider K_p] [--students 10] [--no-browser]
 
-Server side (in this process, a LabServer on a free port and a headless websocket client that
-speaks viser's protocol, app/ui/wsclient.py):
+Server side (in this process, a LabServer on a free port; the student is a headless websocket
+client that speaks viser's protocol, app/ui/wsclient.py, in a process of its own as a browser is):
 - round trip: slider value sent → "Status: up to date · run N" received, i.e. every figure of
   that computation sent (linear views, simulation, step response, readout, exercises);
 - inside the session: slider → linear figures sent (root loci, Bode, prediction, readout), the
@@ -11,7 +11,8 @@ speaks viser's protocol, app/ui/wsclient.py):
 - baseline, measured in the same run: the page's computation called directly in one thread,
   without a server or a pool (model.analyse, the page's simulation and every variant its views
   draw, the step / locus / Bode figures), so the ratio says what the server and the pool change;
-- a class: --students sessions moving their slider at the same moment (each one's round trip).
+- a class: --students students (processes) dragging their slider at once (each one's round
+  trips), with the simulation pool and without.
 Both with the simulations in a worker process and in the session's own thread.
 
 In Chromium (bench/browser.py, when present): key press on the slider → last chart redrawn,
@@ -24,11 +25,13 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import multiprocessing
 import os
 import socket
 import statistics
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -77,28 +80,58 @@ def values_for(spec, n: int) -> list[float]:
 BASELINE = "baseline: analysis, every simulation, 4 figures, one thread"
 
 
+def cold() -> None:
+    """Forget every cached result (loci, loop algebra, simulations): each configuration, and
+    the baseline, starts cold."""
+    from app.analysis.joint_loop import clear_caches
+    from app.ui import variants
+
+    model._locus.cache_clear()
+    clear_caches()
+    variants.RESULTS.clear()
+
+
+def student(url: str, label: str, values: list[float]) -> list[float]:
+    """A headless student: connect, wait for the page, move the slider through `values`, one
+    change after the page showed the previous one; each round trip in seconds."""
+    from app.ui.wsclient import LabClient
+
+    out = []
+    with LabClient(url) as client:
+        client.wait_status(1, timeout=60)
+        for v in values:
+            run = client.run()
+            t0 = time.perf_counter()
+            client.set_slider(label, v)
+            client.wait_status(run + 1, timeout=30)
+            out.append(time.perf_counter() - t0)
+    return out
+
+
 def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int | None = None,
                 baseline: bool = True) -> dict[str, list[float]]:
-    model._locus.cache_clear()              # each configuration starts cold
+    cold()
     lab = LabServer(sim_processes=sim_processes).start(lesson_id, port=free_port())
+    lesson = lab.lessons[lab.default_lesson]
+    spec = next((s for s in lesson.sliders if s.label.startswith(slider or "")), None)
+    if spec is None:  # this lesson has no such slider: move its first one
+        spec = lesson.sliders[0]
     try:
-        with LabClient(lab.url) as client:
-            client.wait_status(1, timeout=60)
+        # the student is another process, as a browser is: its websocket work does not share
+        # the server's interpreter
+        with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as other:
+            moves = other.submit(student, lab.url, spec.label, values_for(spec, n))
+            deadline = time.monotonic() + 120
+            while not lab.sessions and time.monotonic() < deadline and not moves.done():
+                time.sleep(0.01)
             (session,) = lab.sessions.values()
-            spec = next((s for s in session.lesson.sliders if s.label.startswith(slider or "")), None)
-            if spec is None:  # this lesson has no such slider: move its first one
-                spec = session.lesson.sliders[0]
-            round_trip = []
-            for v in values_for(spec, n):
-                run = client.run()
-                t0 = time.perf_counter()
-                client.set_slider(spec.label, v)
-                client.wait_status(run + 1, timeout=30)
-                round_trip.append(time.perf_counter() - t0)
-            stats = list(session.stats)[-n:]
-            lesson = session.lesson
+            views = []
+            while not moves.done():
+                views = session.views or views       # the page's views (gone once it closes)
+                time.sleep(0.05)
+            round_trip = moves.result()
             values = dict(session.values)
-            views = session.views
+        stats = list(session.stats)[-n:]
     finally:
         lab.stop()
     out = {"round trip (slider sent → all figures received)": round_trip,
@@ -110,7 +143,7 @@ def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int |
         from app.ui import variants
 
         times = []
-        model._locus.cache_clear()
+        cold()
         for v in values_for(spec, n):      # the same values again: the same cache hits and misses
             values[spec.name] = v * spec.scale
             variants.RESULTS.clear()
@@ -131,34 +164,19 @@ def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int |
 
 def class_of(lesson_id: str | None, slider: str, students: int, rounds: int,
              sim_processes: int | None = None) -> list[float]:
-    """`students` websocket clients move the same slider at the same moment, `rounds` times;
-    each one's round trip (slider sent → its own figures received)."""
-    import concurrent.futures as cf
-
-    model._locus.cache_clear()
+    """`students` headless students, each its own process, drag the same slider through
+    `rounds` values at once (each change sent as soon as that student's page showed the
+    previous one); every round trip (slider sent → that student's figures received)."""
+    cold()
     lab = LabServer(sim_processes=sim_processes).start(lesson_id, port=free_port())
     try:
-        clients = [LabClient(lab.url) for _ in range(students)]
-        for c in clients:
-            c.wait_status(1, timeout=120)
-        spec = next(s for s in next(iter(lab.sessions.values())).lesson.sliders if s.label.startswith(slider))
-        out: list[float] = []
-
-        def move(c: LabClient, v: float) -> float:
-            run = c.run()
-            t0 = time.perf_counter()
-            c.set_slider(spec.label, v)
-            c.wait_status(run + 1, timeout=120)
-            return time.perf_counter() - t0
-
-        with cf.ThreadPoolExecutor(students) as pool:
-            for v in values_for(spec, rounds):
-                out += list(pool.map(lambda c: move(c, v), clients))
-        for c in clients:
-            c.close()
+        lesson = lab.lessons[lab.default_lesson]
+        spec = next((s for s in lesson.sliders if s.label.startswith(slider)), lesson.sliders[0])
+        with ProcessPoolExecutor(students, mp_context=multiprocessing.get_context("spawn")) as others:
+            moves = [others.submit(student, lab.url, spec.label, values_for(spec, rounds)) for _ in range(students)]
+            return [x for m in moves for x in m.result()]
     finally:
         lab.stop()
-    return out
 
 
 def load_browser_bench():
@@ -217,8 +235,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"  ratio round trip / baseline (medians): {rt / base:.2f}")
 
     if args.students > 1:
-        xs = class_of(args.lesson, args.slider, args.students, rounds=max(3, args.n // args.students))
-        print("  " + show(f"{args.students} students moving a slider at once", xs))
+        for procs in (default_processes(), 0):
+            xs = class_of(args.lesson, args.slider, args.students, rounds=max(3, args.n // args.students),
+                          sim_processes=procs)
+            print("  " + show(f"{args.students} students dragging a slider at once, {procs} workers", xs))
 
     if args.no_browser:
         return 0

@@ -401,3 +401,10 @@ def reduction_check(actuator: Actuator, J_eff: float) -> ReductionCheck:
     ratio = a.reduction_ratio(J_eff)
     return ReductionCheck(ratio, pole_ratio, ratio < REDUCTION_LIMIT and pole_ratio < REDUCTION_LIMIT,
                           fast, slow)
+
+
+def clear_caches() -> None:
+    """Forget every cached result of the loop algebra (benchmarks start cold with it)."""
+    for f in (_plant_polys_of, characteristic_affine, characteristic_polynomial, open_loop, closed_loop_reference,
+              closed_loop_disturbance, closed_loop_poles, routh):
+        f.cache_clear()
