@@ -265,18 +265,19 @@ def reference_for(exp: JointStep, q0: np.ndarray, t0: float):
     return Step(q0, q1, t0=t0)
 
 
-def rest_state(exp: JointStep, loops: list[linear.JointLoop], q_ref: np.ndarray):
-    """Where the arm rests under its loops while the reference holds q_ref, and the current
-    (and, for a PID, the integral term) that holds it there: (q, i, integral) or None.
+def rest_state(exp: JointStep, loops: list[linear.JointLoop], q_ref: np.ndarray, ctrl=None):
+    """Where the arm rests under its loops while the reference holds q_ref, the current that
+    holds it there and the controller's own state at that rest (a PID's integral term, an
+    observer's estimate): (q, i, preload) — apply preload with preload_controller — or None.
 
     At rest the motors deliver τ = K_m v/(R r) and the load is g(q) + d (less a gravity
     feedforward). Without an integrator v = K_p (θ* − θ): solve q = q* − R r² (g(q) + d)/(K_p K_m)
     by fixed-point iteration (the course's ε_pos, all joints at once); with one, the error is
-    zero and the integral term carries v = R r (g(q*) + d)/K_m. None when the loop cannot hold
-    the arm at rest (K_p = 0, an observer whose model lacks the load, no convergence): the caller
-    then lets the arm settle in simulation."""
-    if exp.controller == "observer":
-        return None
+    zero and the integral term carries v = R r (g(q*) + d)/K_m. An observer-based law (ctrl, the
+    controller, gives its matrices) settles where its estimate is a fixed point of its own update,
+    x̂ = A x̂ + B v + L (θ − C x̂) with v = N θ* − K x̂, i.e. v = a θ* − b θ per joint; its model
+    lacks the load, so x̂ is not the true state there. None when the loop cannot hold the arm at
+    rest (K_p = 0 or b ≤ 0, no convergence): the caller then lets the arm settle in simulation."""
     robot = exp.robot
     R = np.array([a.R for a in robot.actuators])
     Km = np.array([a.Km for a in robot.actuators])
@@ -290,18 +291,47 @@ def rest_state(exp: JointStep, loops: list[linear.JointLoop], q_ref: np.ndarray)
     if CONTROLLERS[exp.controller][0] == "pid" and all(lp.Ki > 0 for lp in loops):
         v = R * r * load(q_ref) / Km
         return q_ref.copy(), v / R, v
-    Kp = np.array([lp.Kp for lp in loops])
-    if np.any(Kp <= 0):
-        return None
-    stiffness = Kp * Km / (R * r**2)          # link side, N·m/rad
-    q = q_ref.copy()
+    estimate = None
+    if exp.controller == "observer":
+        if ctrl is None:
+            ctrl = make_joint_controller(exp, loops)
+        n_x = ctrl.Ad.shape[-1]
+        M = np.linalg.inv(np.eye(n_x) - ctrl.Ad + ctrl.L[:, :, None] * ctrl.Cd[:, None, :])    # per joint
+        KM = np.einsum("ji,jik->jk", ctrl.K, M)
+        den = 1.0 + np.einsum("jk,jk->j", KM, ctrl.Bd)
+        a_gain, b_gain = ctrl.N / den, np.einsum("jk,jk->j", KM, ctrl.L) / den     # v = a θ* − b θ
+        if np.any(b_gain <= 0):
+            return None
+        gain, target = b_gain, q_ref * a_gain / b_gain
+    else:
+        gain = np.array([lp.Kp for lp in loops])
+        if np.any(gain <= 0):
+            return None
+        target = q_ref
+    stiffness = gain * Km / (R * r**2)          # link side, N·m/rad
+    q = target.copy()
     for _ in range(100):
-        q_new = q_ref - load(q) / stiffness
+        q_new = target - load(q) / stiffness
         if np.max(np.abs(q_new - q)) < 1e-13:
-            v = Kp * (q_ref - q_new) / r
+            v = gain * (target - q_new) / r
+            if exp.controller == "observer":
+                y = q_new / r
+                estimate = np.einsum("jik,jk->ji", M, ctrl.Bd * v[:, None] + ctrl.L * y[:, None])
+                return q_new, v / R, estimate
             return q_new, v / R, None
         q = q_new
     return None
+
+
+def preload_controller(ctrl, preload) -> None:
+    """Start the controller from its state at rest (rest_state's third item): a PID's integral
+    term or an observer's estimate; nothing for the laws without state."""
+    if preload is None:
+        return
+    if hasattr(ctrl, "estimate0"):
+        ctrl.estimate0 = preload
+    else:
+        ctrl.integral0 = preload
 
 
 def simulate(exp: JointStep, loops: list[linear.JointLoop]) -> tuple[SimResult, float]:
@@ -316,11 +346,10 @@ def simulate(exp: JointStep, loops: list[linear.JointLoop]) -> tuple[SimResult, 
     d_vec[exp.joint] = exp.d_ext
     disturbance = (lambda t, q, qd, qr: d_vec) if exp.d_ext else None
     feedforward = GravityFeedforward(robot.gravity) if exp.gravity_ff else None
-    rest = rest_state(exp, loops, q0)
+    rest = rest_state(exp, loops, q0, ctrl)
     if rest is not None:
-        q_start, i_start, integral = rest
-        if integral is not None:
-            ctrl.integral0 = integral
+        q_start, i_start, preload = rest
+        preload_controller(ctrl, preload)
         res = sim.run(ctrl, reference_for(exp, q0, 0.0), exp.duration, q0=q_start, i0=i_start,
                       disturbance=disturbance, feedforward=feedforward, noise_std=exp.noise)
         return res, float(q_start[exp.joint])

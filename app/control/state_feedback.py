@@ -82,8 +82,8 @@ class StateFeedback(Controller):
 class ObserverBasedFeedback(Controller):
     """u = N y* − K x̂ with x̂ from a discrete Luenberger observer fed by y alone.
 
-    x̂ starts from the first measurement, x̂_0 = Cd⁺ y_0 = (θ_0, 0, …), and is advanced in
-    commit() with the applied command. Observers: one shared, or one per joint.
+    x̂ starts from estimate0 when set, else from the first measurement, x̂_0 = Cd⁺ y_0 = (θ_0, 0, …),
+    and is advanced in commit() with the applied command. Observers: one shared, or one per joint.
     """
 
     def __init__(self, period: float, K: np.ndarray, N: float | np.ndarray,
@@ -98,6 +98,9 @@ class ObserverBasedFeedback(Controller):
         self.K = _rows("K", K, self.Ad.shape[-1])
         self.N = gain("N", N)
         self.estimate: np.ndarray | None = None
+        # the estimate to start from (n × states), e.g. the observer's own rest under a load it
+        # does not model (app.experiments.rest_state); None: from the first measurement
+        self.estimate0: np.ndarray | None = None
         self._n: int | None = None
         self._pending: tuple[np.ndarray, np.ndarray] | None = None
 
@@ -111,7 +114,11 @@ class ObserverBasedFeedback(Controller):
         _check_rows("K", self.K, n)
         _check_rows("observers", self.Ad, n)
         joint_vector("N", self.N, n)
-        self._n, self.estimate, self._pending = n, None, None
+        if self.estimate0 is not None and np.shape(self.estimate0) != self.Ad.shape[:2]:
+            raise ValueError(f"estimate0 must have the shape {self.Ad.shape[:2]} (joints × states), "
+                             f"got {np.shape(self.estimate0)}")
+        start = None if self.estimate0 is None else np.array(self.estimate0, dtype=float)
+        self._n, self.estimate, self._pending = n, start, None
 
     def output(self, t: float, y_ref: np.ndarray, y_ref_dot: np.ndarray,
                y: np.ndarray, y_dot: np.ndarray) -> np.ndarray:

@@ -134,7 +134,7 @@ def test_observer_based_loop_reaches_the_target(capsys):
     assert abs(m["final_error"]) < 0.05 * abs(p["step"])
 
 
-@pytest.mark.parametrize("controller", ["tacho", "pid", "state_feedback"])
+@pytest.mark.parametrize("controller", ["tacho", "pid", "state_feedback", "observer"])
 def test_rest_state_is_an_equilibrium_of_the_simulated_robot(controller):
     """The arm starts where its loops hold it against gravity: held there, it does not move."""
     import numpy as np
@@ -145,12 +145,15 @@ def test_rest_state_is_an_equilibrium_of_the_simulated_robot(controller):
 
     exp, loops = experiments.resolve(experiments.load("puma560", joint=1, controller=controller, coulomb=0.0))
     q0 = exp.robot.q_home()
-    q, i, integral = experiments.rest_state(exp, loops, q0)
     ctrl = experiments.make_joint_controller(exp, loops)
-    if integral is not None:
-        ctrl.integral0 = integral
+    q, i, preload = experiments.rest_state(exp, loops, q0, ctrl)
+    experiments.preload_controller(ctrl, preload)
     res = Simulator(exp.robot, "voltage", dt=1e-3).run(ctrl, Step(q0, q0), 1.0, q0=q, i0=i)
     assert np.max(np.abs(res.q - q)) < 1e-9
+    if controller == "observer":       # the estimate stays where it started, off the true state
+        assert np.max(np.abs(ctrl.estimate - preload)) < 1e-9
+        theta = q / np.array([a.r for a in exp.robot.actuators])
+        assert np.max(np.abs(preload - np.stack([theta, 0 * theta], axis=1))) > 1e-3   # the unmodelled load
     if controller == "pid":
         assert np.max(np.abs(q - q0)) == 0.0        # the integrator holds the load: no sag
     else:
