@@ -231,13 +231,14 @@ def _zeta_wn_of_quadratic(a2: float, a1: float, a0: float) -> tuple[float, float
 
 
 def zeta_wn(loop: JointLoop) -> tuple[float, float] | None:
-    """(ζ, ω_n) of the dominant second-order factor; None where undefined (a0/a2 ≤ 0).
+    """(ζ, ω_n) of the dominant second-order factor; None where undefined.
 
     Degree 2: exactly those of the polynomial, ω_n² = a0/a2, 2ζω_n = a1/a2 (ζ > 1 when
-    overdamped). Higher degree: the rightmost pole decides — its complex pair, or, if the two
-    rightmost poles are real, the quadratic (s − p1)(s − p2) they form (so an overdamped full
-    model gives nearly the reduced ζ > 1); a real rightmost pole followed by a complex pair is
-    first-order dominant: (±1, |p|).
+    overdamped; None if a0/a2 ≤ 0). Higher degree: the rightmost pole decides — its complex
+    pair, or, if the two rightmost poles are real, the quadratic (s − p1)(s − p2) they form (so
+    an overdamped full model gives nearly the reduced ζ > 1). A real rightmost pole followed by a
+    complex pair is first-order dominant: no ζ describes that response, None (dominant_pole
+    tells which pole it is).
     """
     a = characteristic_polynomial(loop)
     if a.size == 3:
@@ -246,8 +247,12 @@ def zeta_wn(loop: JointLoop) -> tuple[float, float] | None:
     p1, p2 = poles[0], poles[1]
     if p1.imag != 0 or p2.imag == 0:
         return _zeta_wn_of_quadratic(1.0, float(-(p1 + p2).real), float((p1 * p2).real))
-    wn = abs(p1)
-    return (float(-np.sign(p1.real)), float(wn)) if wn > 0 else None
+    return None
+
+
+def dominant_pole(loop: JointLoop) -> complex:
+    """The rightmost closed-loop pole (the upper one of a complex pair)."""
+    return complex(max(closed_loop_poles(loop), key=lambda p: (p.real, p.imag)))
 
 
 @functools.lru_cache(maxsize=_CACHE)

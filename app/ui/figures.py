@@ -16,6 +16,7 @@ import math
 import numpy as np
 import plotly.graph_objects as go
 
+from app.analysis import linear
 from app.lessons import QUANTITIES, Lesson, markdown_with_mathml
 from app.ui.model import Analysis, Simulation, given_unmet, quantity
 
@@ -361,10 +362,13 @@ def readout(a: Analysis, s: Simulation | None) -> str:
 
     zw = a.zeta_wn
     eps_sim = sim("final_error")
+    zeta = fmt(zw[0]) if zw else "—"
+    if zw is None and a.stable and a.poles.size > 2:
+        zeta = f"— (first-order dominant: real pole at {fmt(linear.dominant_pole(a.loop).real)} rad/s)"
     rows = [
         ("", "linear model", "simulated robot"),
         ("---", "---", "---"),
-        (_SYM["zeta"], fmt(zw[0]) if zw else "—", "—"),
+        (_SYM["zeta"], zeta, "—"),
         (f"{_SYM['wn']} [rad/s]", fmt(zw[1]) if zw else "—", "—"),
         ("overshoot [%]", fmt(m.overshoot_pct) if a.stable else "unstable", sim("overshoot_pct")),
         ("settling time, 2 % [s]", fmt(m.settling_time) if a.stable else "unstable", sim("settling_time")),

@@ -146,6 +146,19 @@ def test_f_pd_is_f_tacho_times_one_plus_td_s(model: str) -> None:
 
 
 # --- damping and tuning ----------------------------------------------------------------------
+def test_zeta_wn_is_undefined_for_a_first_order_dominant_loop() -> None:
+    """A PID whose integrator pole sits alone nearest the axis, a complex pair further left:
+    no ζ describes the response, and the dominant pole is that real one."""
+    from app.analysis.joint_loop import dominant_pole
+
+    lp = loop(structure="pid", Kp=50.0, Kd=0.02, Ki=20.0)
+    poles = closed_loop_poles(lp)
+    rightmost = max(poles, key=lambda p: p.real)
+    assert rightmost.imag == 0 and sum(p.imag != 0 for p in poles) == 2, poles   # the case itself
+    assert zeta_wn(lp) is None
+    assert dominant_pole(lp) == pytest.approx(complex(rightmost), rel=1e-12)
+
+
 def test_zeta_wn_of_the_second_order_loop() -> None:
     lp = loop(Kp=37.0, Kd=0.05)
     wn = math.sqrt(37.0 * K / J_EFF)
