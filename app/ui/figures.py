@@ -346,6 +346,11 @@ _SYM = {key: markdown_with_mathml(tex) for key, tex in {
     "jeff": r"$J_{\mathrm{eff}}$"}.items()}
 
 
+def pct(x: float | None, unit: str = "") -> str:
+    """An overshoot in percent: below 0.005 % it is the step metric's rounding, shown as 0."""
+    return fmt(0.0 if x is not None and math.isfinite(x) and abs(x) < 5e-3 else x, unit=unit)
+
+
 def readout(a: Analysis, s: Simulation | None) -> str:
     """Markdown table: ζ, ω_n, overshoot, settling time, ε_pos — linear model vs simulated."""
     m = a.metrics
@@ -358,7 +363,7 @@ def readout(a: Analysis, s: Simulation | None) -> str:
         if not sm.get("stable", True):
             return "unstable"
         v = sm.get(key)
-        return fmt(None if v is None else scale * v, unit=unit)
+        return (pct if key == "overshoot_pct" else fmt)(None if v is None else scale * v, unit=unit)
 
     zw = a.zeta_wn
     eps_sim = sim("final_error")
@@ -370,7 +375,7 @@ def readout(a: Analysis, s: Simulation | None) -> str:
         ("---", "---", "---"),
         (_SYM["zeta"], zeta, "—"),
         (f"{_SYM['wn']} [rad/s]", fmt(zw[1]) if zw else "—", "—"),
-        ("overshoot [%]", fmt(m.overshoot_pct) if a.stable else "unstable", sim("overshoot_pct")),
+        ("overshoot [%]", pct(m.overshoot_pct) if a.stable else "unstable", sim("overshoot_pct")),
         ("settling time, 2 % [s]", fmt(m.settling_time) if a.stable else "unstable", sim("settling_time")),
         (f"{_SYM['eps']} [rad]", fmt(a.eps_pos) if a.eps_pos is not None else "unstable", eps_sim),
         ("peak voltage [V]", "—", sim("peak_voltage")),

@@ -265,3 +265,10 @@ def test_fast_json_is_plotlys_json(lesson):
                 assert (a1 is None) == (a2 is None)
                 if a1 is not None:
                     np.testing.assert_array_equal(a1, a2)
+
+
+def test_an_overshoot_below_the_metrics_rounding_reads_zero():
+    from app.ui.figures import pct
+
+    assert pct(4.96e-7) == "0" and pct(-1e-4) == "0"
+    assert pct(0.233) == "0.233" and pct(12.0) == "12" and pct(None) == "—"
