@@ -13,7 +13,6 @@ from app import experiments
 from app.analysis import linear
 from app.control.pid_forms import PIDParallel, PIDSeries, PIDStandard, symmetric_optimum
 from app.ui.figures import BLUE, GREEN, GREY, ORANGE, RED, _axis, _bounded, _complex, _note, _spec, _thin, fmt
-from app.ui import model
 from app.ui.model import Analysis, Simulation
 
 
@@ -277,9 +276,10 @@ def designs(a: Analysis) -> dict[str, Design]:
 
 def simulate_resolved(a: Analysis, exp: experiments.JointStep, loops) -> Simulation:
     """The simulated robot for an already resolved experiment and its loops (no second
-    resolve), drawn like the page's own simulation (model.simulation)."""
-    res, q_before = experiments.simulate(exp, list(loops))
-    return model.simulation(a, res, q_before, experiments.metrics(exp, res, q_before))
+    resolve), drawn like the page's own simulation: the job the views name (app.ui.variants)."""
+    from app.ui import variants
+
+    return variants.simulation_of(a, exp, tuple(loops))
 
 
 def _zw(p: np.ndarray) -> str:
