@@ -9,7 +9,8 @@ Readiness is read from the page itself, never from a sleep:
    (viser calls it for every figure update) to count calls in flight and finished renders per
    chart, which also gives bench/browser.py its "plot redrawn" event;
 4. every 3D scene node the server sent has a mounted three.js object (labels, HTML overlays
-   that re-mount as their text changes, aside), and the environment map (the lighting) is on.
+   that re-mount as their text changes, aside). There is no environment map to wait for: the
+   arm is lit by lights alone (app/ui/scene.py), which SwiftShader does not spend seconds on.
 """
 from __future__ import annotations
 
@@ -85,7 +86,7 @@ _INSTRUMENT_JS = r"""
 
 # Everything "ready" needs, in one snapshot; `minRun` is null for "any run".
 _STATE_JS = r"""
-({minRun, env}) => {
+({minRun}) => {
   const text = document.body ? document.body.innerText : "";
   const m = text.match(/Status:\s*up to date\s*·\s*run\s*(\d+)/);
   const run = m ? parseInt(m[1], 10) : null;
@@ -111,7 +112,7 @@ _STATE_JS = r"""
     status: (text.match(/Status:[^\n]*/) || [null])[0],
   };
   s.environment = !!(window.__viserMutable && window.__viserMutable.scene && window.__viserMutable.scene.environment);
-  s.ready = !s.connecting && run !== null && (minRun === null || run >= minRun) && (!env || s.environment)
+  s.ready = !s.connecting && run !== null && (minRun === null || run >= minRun)
     && s.plotsPending === 0 && s.plotsUndrawn === 0 && unmounted.length === 0;
   return s;
 }
@@ -256,17 +257,14 @@ def new_page(browser, viewport: dict | None = None):
     return page
 
 
-def page_state(page, min_run: int | None = None, environment: bool = True) -> dict:
-    return page.evaluate(_STATE_JS, {"minRun": min_run, "env": environment})
+def page_state(page, min_run: int | None = None) -> dict:
+    return page.evaluate(_STATE_JS, {"minRun": min_run})
 
 
 def wait_ready(page, run: int | None = None, timeout: float = READY_TIMEOUT_S,
-               connect_timeout: float = CONNECT_TIMEOUT_S, environment: bool = True) -> int:
+               connect_timeout: float = CONNECT_TIMEOUT_S) -> int:
     """Wait until the session is connected, its status says "up to date" at a run ≥ `run`, every
-    chart is drawn, every scene node is mounted and (`environment`) the scene's environment map
-    is applied; return the run number shown. The environment map is viser's default lighting:
-    SwiftShader spends seconds of the page's main thread preparing it after the first connect,
-    and a picture taken before shows the arm unlit."""
+    chart is drawn and every scene node is mounted; return the run number shown."""
     t0 = time.monotonic()
     try:
         page.wait_for_function("() => document.body && !document.body.innerText.includes('Connecting...')",
@@ -274,14 +272,14 @@ def wait_ready(page, run: int | None = None, timeout: float = READY_TIMEOUT_S,
     except Exception as e:
         raise ReadyTimeout(f"not connected after {connect_timeout:g} s: {page_state(page)}") from e
     left = max(0.1, timeout - (time.monotonic() - t0))
-    arg = {"minRun": run, "env": environment}
+    arg = {"minRun": run}
     try:
         page.wait_for_function(f"(arg) => ({_STATE_JS})(arg).ready", arg=arg, timeout=left * 1000, polling=50)
     except Exception as e:
-        raise ReadyTimeout(f"not ready (run ≥ {run}) after {timeout:g} s: {page_state(page, run, environment)}") from e
+        raise ReadyTimeout(f"not ready (run ≥ {run}) after {timeout:g} s: {page_state(page, run)}") from e
     # Let the last chart and the 3D view paint before anyone looks at the pixels.
     page.evaluate("() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)))")
-    return page_state(page, run, environment)["run"]
+    return page_state(page, run)["run"]
 
 
 def status_run(page) -> int | None:

@@ -10,7 +10,7 @@ for the next 250 ms, and in software GL (SwiftShader, no GPU) one frame of the P
 only when it moved by more than a fraction of a pixel, the first pose of a replay leaves in a
 message batch of its own (after the figures of the same computation, which then draw at once
 instead of waiting for a 3D frame), and the default lights cast no shadows (the shadow maps
-were ~40 % of a PUMA frame; the arm is lit the same, by the lights and the environment map).
+were ~40 % of a PUMA frame). No environment map: a hemisphere light fills instead.
 """
 from __future__ import annotations
 
@@ -68,8 +68,13 @@ class ArmScene:
         self.robot, self.joint, self.root = robot, joint, root
         self._visits = visits
         self._scene = scene
+        # lights only: viser's default environment map (an HDR image) cost SwiftShader ~3.5 s of
+        # the page's main thread after the first connect, and shading with it every frame; a
+        # hemisphere light gives the same soft fill (compared on screenshots)
         scene.configure_default_lights(enabled=True, cast_shadow=False)
-        self._handles = []
+        scene.configure_environment_map(hdri=None)
+        self._handles = [scene.add_light_hemisphere(f"{root}-fill", sky_color=(255, 255, 255),
+                                                    ground_color=(120, 120, 130), intensity=1.6)]
         self._frames: dict[str, object] = {}
         self._last: dict[str, np.ndarray] = {}
         q = robot.q_home()

@@ -231,7 +231,7 @@ def test_armlab_serve_subprocess_serves_the_asked_lesson(chromium):
         page = B.new_page(chromium)
         try:
             page.goto(srv.url)
-            B.wait_ready(page, environment=False)       # serving is the point here, not the lighting
+            B.wait_ready(page)
             assert page.get_by_role("combobox", name="Lesson").input_value() == lesson.label
             assert not page.armlab_errors.errors, page.armlab_errors.errors
         finally:
