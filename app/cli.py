@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import signal
 import sys
 
 from app.params import ParamError, parse_assignments
@@ -102,8 +103,13 @@ def cmd_serve(args: argparse.Namespace) -> int:
         return 2
     n = len(lab.lessons)
     print(f"armlab: serving {n} lesson{'s' * (n != 1)} on {lab.url} (Ctrl+C stops)", flush=True)
+    signal.signal(signal.SIGTERM, _interrupt)       # `kill`, a service manager: stop as on Ctrl+C
     lab.wait()
     return 0
+
+
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
 
 
 def cmd_lessons(args: argparse.Namespace) -> int:

@@ -15,14 +15,26 @@ import logging
 import multiprocessing
 import os
 import threading
+import time
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 
 log = logging.getLogger("armlab.ui")
 
 
-def _init() -> None:
+def _init(parent: int) -> None:
     import app.ui.variants  # noqa: F401  (the imports, before the first job)
+
+    threading.Thread(target=_watch_parent, args=(parent,), name="armlab-watch-parent", daemon=True).start()
+
+
+def _watch_parent(parent: int, every_s: float = 0.5) -> None:
+    """A worker whose server died (killed, so it could not shut its pool down) exits too, instead
+    of lingering with its robots in memory: its parent is then no longer `parent`."""
+    while True:
+        time.sleep(every_s)
+        if os.getppid() != parent:
+            os._exit(0)
 
 
 def _run(exp, loops):
@@ -52,7 +64,7 @@ class SimPool:
     def _new_pool(self) -> ProcessPoolExecutor:
         # spawn: the page's process runs threads (viser, sessions); forking it is not safe
         return ProcessPoolExecutor(max_workers=self.processes, mp_context=multiprocessing.get_context("spawn"),
-                                   initializer=_init)
+                                   initializer=_init, initargs=(os.getpid(),))
 
     def submit(self, exp, loops=None) -> Future:
         """Simulate the job (app.ui.variants.run) in a worker."""

@@ -310,3 +310,47 @@ def test_a_dead_simulation_worker_is_replaced():
             assert pid not in lab.sims._pool._processes
     finally:
         lab.stop()
+
+
+def _children(pid: int) -> set[int]:
+    """Processes whose parent is pid (Linux /proc)."""
+    import os
+
+    out = set()
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/stat") as f:
+                    ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+            except (OSError, ValueError, IndexError):
+                continue
+            if ppid == pid:
+                out.add(int(entry))
+    return out
+
+
+def _alive(pid: int) -> bool:
+    import os
+
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.parametrize("how", ["terminate", "kill"])
+def test_a_stopped_server_leaves_no_simulation_worker_behind(how):
+    """`armlab serve` stopped by SIGTERM shuts its pool down and exits 0; killed outright
+    (SIGKILL: nothing of it runs), its workers notice that their parent is gone and exit."""
+    from app.ui import browser as B
+
+    with B.ServeProcess([*B.serve_argv(), "--lesson", "pid"]) as srv:
+        proc = srv.proc
+        workers = wait_until(lambda: {c for c in _children(proc.pid) if _alive(c)}, timeout=60,
+                             what="the simulation workers")
+        getattr(proc, how)()
+        code = proc.wait(timeout=30)
+        if how == "terminate":
+            assert code == 0
+        wait_until(lambda: not any(_alive(w) for w in workers), timeout=20, what="the workers to exit")
