@@ -96,14 +96,16 @@ def cmd_serve(args: argparse.Namespace) -> int:
     from app.lessons import LessonError
     from app.ui.server import LabServer, PortInUse
 
+    signal.signal(signal.SIGTERM, _interrupt)       # `kill`, a service manager: stop as on Ctrl+C
     try:
         lab = LabServer().start(args.lesson, host=args.host, port=args.port)
     except (LessonError, PortInUse) as e:
         print(f"armlab: error: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:                         # stopped while starting (its workers follow)
+        return 0
     n = len(lab.lessons)
     print(f"armlab: serving {n} lesson{'s' * (n != 1)} on {lab.url} (Ctrl+C stops)", flush=True)
-    signal.signal(signal.SIGTERM, _interrupt)       # `kill`, a service manager: stop as on Ctrl+C
     lab.wait()
     return 0
 

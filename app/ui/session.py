@@ -8,7 +8,8 @@ linear views, then simulates (unless newer values arrived meanwhile) and redraws
 Every callback is guarded: an exception becomes a red notification for this browser only.
 
 The status line is a contract with the browser tests: "Status: computing…" while working,
-"Status: up to date · run N" once every view of the N-th completed computation was sent.
+"Status: up to date · run N" once every view of the N-th completed computation was sent and no
+newer values wait (a computation finished while newer values came in stays "computing…").
 """
 from __future__ import annotations
 
@@ -275,7 +276,10 @@ class Session:
                 view.simulated(a, s)
         self.run += 1
         self.shown_values = dict(values)
-        self._set_status(status_done(self.run), 100.0)
+        if self.inbox.pending():      # newer values came while these were drawn: not up to date yet
+            self._set_status(STATUS_COMPUTING, 90.0)
+        else:
+            self._set_status(status_done(self.run), 100.0)
         self.client.flush()
         t3 = time.perf_counter()
         self.stats.append({"linear": t1 - t0, "simulate": t2 - t1, "draw": t3 - t2, "total": t3 - t0,

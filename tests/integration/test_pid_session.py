@@ -8,6 +8,8 @@ from app.ui import figures_pid
 from app.ui.session import STORAGE_KEY
 from app.ui.views_pid import SymmetricOptimumView
 
+from .conftest import wait_until
+
 
 def test_choice_dropdown_and_tuning_button(connect):
     client, session = connect(storage={STORAGE_KEY: "pid"})
@@ -25,9 +27,13 @@ def test_choice_dropdown_and_tuning_button(connect):
     client.wait_status(run + 1)
     a = next(v for v in session.views if isinstance(v, SymmetricOptimumView))._a
     so = figures_pid.symmetric_optimum_of(a, 2.0)
+    # the page shows the values the button set (up to the slider's own rounding of K_p)
+    wait_until(lambda: session.shown_values.get("Kp") == pytest.approx(so.parallel.Kp, rel=1e-9)
+               and client.run() == session.run, what="the tuned values on the page")
     assert session.values["Kp"] == pytest.approx(so.parallel.Kp, rel=1e-12)
     assert session.values["Ki"] == pytest.approx(so.parallel.Ki, rel=1e-12)
     assert session.values["Kd"] == 0.0
     assert float(client.find("K_p", "Slider").value) == pytest.approx(so.parallel.Kp, rel=1e-9)   # the page moved
     bode = next(f for t, f in client.plots().items() if t.startswith("Bode"))
-    assert any("phase margin 36.9°" in n["text"] for n in bode["layout"]["annotations"])
+    texts = [n["text"] for n in bode["layout"]["annotations"]]
+    assert any("phase margin 36.9°" in t for t in texts), (texts, session.run, session.shown_values, client.run())

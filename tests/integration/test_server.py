@@ -347,6 +347,7 @@ def test_a_stopped_server_leaves_no_simulation_worker_behind(how):
 
     with B.ServeProcess([*B.serve_argv(), "--lesson", "pid"]) as srv:
         proc = srv.proc
+        wait_until(lambda: any("armlab: serving" in line for line in srv.lines), timeout=60, what="serving")
         workers = wait_until(lambda: {c for c in _children(proc.pid) if _alive(c)}, timeout=60,
                              what="the simulation workers")
         getattr(proc, how)()
