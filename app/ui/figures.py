@@ -91,6 +91,13 @@ def _thin(x: np.ndarray, *ys: np.ndarray, n: int = MAX_POINTS) -> list[np.ndarra
     return [np.asarray(a)[idx] for a in (x, *ys)]
 
 
+def reference_trace(exp) -> dict:
+    """The step θ* − θ*(0⁻) over the run, dotted grey, on the first axes."""
+    return {"type": "scatter", "x": np.array([0.0, 0.0, exp.duration]), "y": np.array([0.0, exp.step, exp.step]),
+            "mode": "lines", "name": "reference θ*", "line": {"color": GREY, "width": 1.5, "dash": "dot"},
+            "xaxis": "x", "yaxis": "y"}
+
+
 def _bounded(t: np.ndarray, y: np.ndarray, bound: float) -> tuple[np.ndarray, np.ndarray, bool]:
     """The prefix of (t, y) that is finite and within ±bound; True if something was cut."""
     bad = ~np.isfinite(y) | (np.abs(y) > bound)
@@ -134,10 +141,7 @@ def step_response_spec(a: Analysis, s: Simulation | None, stale: bool = False) -
     bound = 4.0 * max(abs(step), abs(a.eps_pos or 0.0), 1e-9)
     data: list[dict] = []
     notes: list[dict] = []
-    t_ref = np.array([0.0, 0.0, exp.duration])
-    data.append({"type": "scatter", "x": t_ref, "y": np.array([0.0, step, step]), "mode": "lines",
-                 "name": "reference θ*", "line": {"color": GREY, "width": 1.5, "dash": "dot"},
-                 "xaxis": "x", "yaxis": "y"})
+    data.append(reference_trace(exp))
     tp, yp, cut = _bounded(a.t, a.theta, bound)
     tp, yp = _thin(tp, yp)
     data.append({"type": "scatter", "x": tp, "y": yp, "mode": "lines", "name": "linear model",

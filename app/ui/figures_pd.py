@@ -21,7 +21,7 @@ import numpy as np
 from app.analysis import linear
 from app.ui import model
 from app.ui.figures import (BLUE, GREEN, GREY, ORANGE, RED, _axis, _bounded, _note, _spec, _thin, fmt,
-                            root_locus_spec)
+                            reference_trace, root_locus_spec)
 from app.ui.model import Analysis, Simulation
 
 # the other structure with the same gains: derivative on the error ↔ on the measurement
@@ -89,9 +89,7 @@ def structure_compare_spec(a: Analysis, s: Simulation | None, s_other: Simulatio
     here = a.loop
     other = counterpart_loop(here, exp.tau)
     bound = 4.0 * max(abs(exp.step), 1e-9)
-    data: list[dict] = [{"type": "scatter", "x": np.array([0.0, 0.0, exp.duration]),
-                         "y": np.array([0.0, exp.step, exp.step]), "mode": "lines", "name": "reference θ*",
-                         "line": {"color": GREY, "width": 1.5, "dash": "dot"}, "xaxis": "x", "yaxis": "y"}]
+    data: list[dict] = [reference_trace(exp)]
     notes: list[dict] = []
     pairs = sorted(((here, s), (other, s_other)), key=lambda p: p[0].structure in ERROR_STRUCTURES)
     for loop, sim in pairs:          # velocity feedback first and wider: the PD stays visible on it

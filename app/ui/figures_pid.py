@@ -12,7 +12,8 @@ import numpy as np
 from app import experiments
 from app.analysis import linear
 from app.control.pid_forms import PIDParallel, PIDSeries, PIDStandard, symmetric_optimum
-from app.ui.figures import BLUE, GREEN, GREY, ORANGE, RED, _axis, _bounded, _complex, _note, _spec, _thin, fmt
+from app.ui.figures import (BLUE, GREEN, ORANGE, RED, _axis, _bounded, _complex, _note, _spec, _thin, fmt,
+                             reference_trace)
 from app.ui.model import Analysis, Simulation
 
 
@@ -202,9 +203,7 @@ def antiwindup_spec(a: Analysis, runs: dict[str, Simulation]) -> dict:
     """θ − θ*(0⁻) [rad] and v [V] of the same PID under saturation, one run per anti-windup."""
     exp, act = a.exp, a.actuator
     bound = 4.0 * max(abs(exp.step), 1e-9)
-    data = [{"type": "scatter", "x": np.array([0.0, 0.0, exp.duration]), "y": np.array([0.0, exp.step, exp.step]),
-             "mode": "lines", "name": "reference θ*", "line": {"color": GREY, "width": 1.5, "dash": "dot"},
-             "xaxis": "x", "yaxis": "y"}]
+    data = [reference_trace(exp)]
     notes = []
     for kind, s in runs.items():
         colour, dash = AW_STYLE[kind]
@@ -327,9 +326,7 @@ def state_space_spec(a: Analysis, ds: dict[str, Design], runs: dict[str, Simulat
     """θ − θ*(0⁻) [rad] and v [V] of the simulated robot under each design."""
     exp, act = a.exp, a.actuator
     bound = 4.0 * max(abs(exp.step), 1e-9)
-    data = [{"type": "scatter", "x": np.array([0.0, 0.0, exp.duration]), "y": np.array([0.0, exp.step, exp.step]),
-             "mode": "lines", "name": "reference θ*", "line": {"color": GREY, "width": 1.5, "dash": "dot"},
-             "xaxis": "x", "yaxis": "y"}]
+    data = [reference_trace(exp)]
     notes = []
     for kind, s in runs.items():
         colour, dash = DESIGN_STYLE[kind]
