@@ -1,4 +1,5 @@
-# armlab in a container: the README's install, served on every interface of the container.
+# armlab in a container: the README's install (scripts/install: the project's .venv), served on
+# every interface of the container.
 #   docker build -t armlab . && docker run --rm -p 8080:8080 armlab
 FROM python:3.11-slim
 
@@ -6,10 +7,11 @@ ENV PYTHONDONTWRITEBYTECODE=1 PYTHONUNBUFFERED=1 PIP_NO_CACHE_DIR=1
 WORKDIR /app
 
 COPY pyproject.toml README.md ./
+COPY scripts ./scripts
 COPY app ./app
 COPY robots ./robots
 COPY lessons ./lessons
-RUN python3 -m pip install -e .
+RUN bash scripts/install
 
 EXPOSE 8080
-CMD ["armlab", "serve", "--host", "0.0.0.0", "--port", "8080"]
+CMD [".venv/bin/armlab", "serve", "--host", "0.0.0.0", "--port", "8080"]

@@ -97,6 +97,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
     from app.ui.server import LabServer, PortInUse
 
     signal.signal(signal.SIGTERM, _interrupt)       # `kill`, a service manager: stop as on Ctrl+C
+    _quiet_viser()
     try:
         lab = LabServer().start(args.lesson, host=args.host, port=args.port)
     except (LessonError, PortInUse) as e:
@@ -106,8 +107,18 @@ def cmd_serve(args: argparse.Namespace) -> int:
         return 0
     n = len(lab.lessons)
     print(f"armlab: serving {n} lesson{'s' * (n != 1)} on {lab.url} (Ctrl+C stops)", flush=True)
+    for le in lab.lessons.values():
+        print(f"  {le.chapter:<7} {le.id:<18} {le.title}", flush=True)
     lab.wait()
     return 0
+
+
+def _quiet_viser() -> None:
+    """viser prints its own banner and "Server stopped" through rich's global console; the
+    URL is ours to print (with the lessons), so a newcomer's screen shows only that."""
+    import rich
+
+    rich.get_console().quiet = True
 
 
 def _interrupt(signum, frame) -> None:

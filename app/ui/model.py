@@ -162,10 +162,14 @@ def step_response(F, t: np.ndarray) -> np.ndarray:
 
 
 def _predicted_metrics(loop: linear.JointLoop, step: float, t: np.ndarray) -> linear.StepMetrics:
-    """linear.step_metrics on the times t, with the fast step response above."""
+    """linear.step_metrics on the times t, with the fast step response above. A joint that is
+    not stepped (step 0, e.g. a lesson's other joint moving) has no overshoot, settling or rise
+    time: those are None (their ratios to the final value are not defined)."""
     F = linear.closed_loop_reference(loop)
     y = step * step_response(F, t)
     final = step * float(np.real(ct.dcgain(F)))
+    if step == 0 or final == 0 or not math.isfinite(final):
+        return linear.StepMetrics(final, None, None, None, None, None, True, t, y)
     info = ct.step_info(y, timepts=t, final_output=final)
     inf = lambda x: float(x) if math.isfinite(x) else math.inf  # noqa: E731
     return linear.StepMetrics(final, float(info["Overshoot"]), inf(info["SettlingTime"]), inf(info["RiseTime"]),
