@@ -1,4 +1,4 @@
-"""armlab command line: `armlab run …` (headless experiments)."""
+"""armlab command line: `armlab run EXPERIMENT …` (headless experiments), serve, lessons, shoot."""
 from __future__ import annotations
 
 import argparse
@@ -7,7 +7,7 @@ import math
 import signal
 import sys
 
-from app.params import ParamError, parse_assignments
+from app.params import ParamError
 
 
 def _plain(x):
@@ -23,69 +23,34 @@ def _plain(x):
     return x
 
 
-def _print_summary(out: dict) -> None:
-    p, m, pr = out["params"], out["metrics"], out["prediction"]
-    print(f"joint-step  robot={p['robot']}  joint={p['joint']}  controller={p['controller']}")
-    print(f"  ({p['convention']})")
-    for k in ("Kp", "Kd", "Ki", "r", "J_eff", "B_eff", "Km", "Kb", "R", "L", "Jm", "Bm", "step", "d0"):
-        print(f"  {k:<16}{p[k]:.6g}")
-    print("simulated (nonlinear robot + motors):")
-    for k, v in m.items():
-        print(f"  {k:<16}{v if not isinstance(v, float) else f'{v:.6g}'}")
-    print("predicted (linear single-joint model):")
-    for k, v in pr.items():
-        print(f"  {k:<16}{v}")
-
-
 def cmd_run(args: argparse.Namespace) -> int:
-    from app import experiments
-    from app.physics.robot import RobotFileError, list_robots
+    from app.physics.robot import RobotFileError
 
-    if args.experiment != "joint-step":
-        raise ParamError(f"unknown experiment {args.experiment!r}; allowed: joint-step")
-    values = parse_assignments(args.set or [], experiments.JOINT_STEP_PARAMS)
-    if args.robot not in list_robots():
-        raise ParamError(f"unknown robot {args.robot!r}; allowed: {', '.join(list_robots())}")
     try:
-        exp = experiments.load(args.robot, joint=args.joint - 1, controller=args.controller,
-                               duration=args.duration, reference=args.reference, antiwindup=args.antiwindup,
-                               target_pose=args.pose,
-                               **{k: v for k, v in values.items() if k != "r"})
+        out = args.cli.run(args)
     except RobotFileError as e:
         print(f"armlab: error: {e}", file=sys.stderr)
         return 2
-    if "r" in values:
-        exp = experiments.replace(exp, robot=experiments.with_gear(exp.robot, exp.joint, values["r"]))
-    out = experiments.run_joint_step(exp).to_dict()
     if args.json:
         json.dump(_plain(out), sys.stdout, indent=2, allow_nan=False, ensure_ascii=False)
         print()
     else:
-        _print_summary(_plain(out))
+        print("\n".join(args.cli.summary(_plain(out))))
     return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from app.experiments.registry import TYPES
+
     ap = argparse.ArgumentParser(prog="armlab", description="Interactive lab for feedback control of rigid robot manipulators")
     sub = ap.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run an experiment headless and print its numbers")
-    run.add_argument("experiment", help="joint-step")
-    run.add_argument("--robot", default="pendulum")
-    run.add_argument("--joint", type=int, default=1, help="joint number, from 1")
-    run.add_argument("--controller", default="tacho", choices=["p", "pd", "tacho", "pid", "pid_error", "state_feedback", "observer", "lqr"])
-    run.add_argument("--reference", default="step", choices=["step", "ramp", "quintic", "pose"],
-                     help="step (default), ramp (slope rate), quintic (the step in T_move seconds) or "
-                          "pose (every joint to --pose in T_move seconds)")
-    run.add_argument("--pose", help="the named pose of --reference pose (e.g. qr for the PUMA)")
-    run.add_argument("--antiwindup", default="none", choices=["none", "clamp", "backcalc"], help="PID only")
-    run.add_argument("--set", action="append", metavar="NAME=VALUE",
-                     help="Kp, Kd, Ki, r, J_eff, step, period, dt, coulomb, rate, T_move, tau, noise, "
-                          "d_ext, v_max, gravity_ff, R, L, Km, Kb, Jm, Bm, wn_des, zeta_des, obs_factor, "
-                          "Q_theta, Q_omega, R_u "
-                          "(motor side, SI)")
-    run.add_argument("--duration", type=float, default=2.0, help="seconds after the step")
-    run.add_argument("--json", action="store_true", help="print one JSON object")
-    run.set_defaults(func=cmd_run)
+    experiments = run.add_subparsers(dest="experiment", required=True, metavar="EXPERIMENT",
+                                     help=", ".join(TYPES))
+    for etype in TYPES.values():
+        one = experiments.add_parser(etype.name, help=etype.cli.HELP)
+        etype.cli.add_arguments(one)
+        one.set_defaults(func=cmd_run, cli=etype.cli)
     add_serve_parsers(sub)
     add_shoot_parser(sub)
     return ap
@@ -106,9 +71,13 @@ def cmd_serve(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:                         # stopped while starting (its workers follow)
         return 0
     n = len(lab.lessons)
-    print(f"armlab: serving {n} lesson{'s' * (n != 1)} on {lab.url} (Ctrl+C stops)", flush=True)
-    for le in lab.lessons.values():
-        print(f"  {le.chapter:<7} {le.id:<18} {le.title}", flush=True)
+    try:
+        print(f"armlab: serving {n} lesson{'s' * (n != 1)} on {lab.url} (Ctrl+C stops)", flush=True)
+        for le in lab.lessons.values():
+            print(f"  {le.chapter:<7} {le.id:<18} {le.title}", flush=True)
+    except KeyboardInterrupt:                         # stopped while it was saying so
+        lab.stop()
+        return 0
     lab.wait()
     return 0
 
@@ -163,7 +132,7 @@ def add_serve_parsers(sub) -> None:
 # --- armlab shoot (screenshots in headless Chromium) ---------------------------------------------
 def cmd_shoot(args: argparse.Namespace) -> int:
     from app.lessons import LessonError
-    from app.ui.shoot import shoot
+    from app.headless.shoot import shoot
 
     try:
         paths = shoot(args.lesson, all_lessons=args.all, out_dir=args.out, sets=args.set or [])

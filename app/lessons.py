@@ -18,8 +18,9 @@
 
 Everything is checked when the lessons are loaded (at server start): a refusal is a LessonError
 "lessons/x.md:LINE: field 'sliders[2].max': …" pointing at the offending YAML node. Nothing in a
-lesson file is ever executed: checks are declarative (a quantity from QUANTITIES compared with a
-number), views are names looked up in VIEW_NAMES, slider names are JOINT_STEP_PARAMS names.
+lesson file is ever executed: checks are declarative (a quantity of the scenario's experiment type
+compared with a number), views are names looked up in VIEW_NAMES, slider names are the
+experiment type's parameters (app.experiments.registry looks the type up by scenario.experiment).
 Math is converted to MathML here, on the server, once (latex2mathml).
 """
 from __future__ import annotations
@@ -34,9 +35,9 @@ import yaml
 from latex2mathml.converter import convert as _latex_to_mathml
 
 from app import LESSONS_DIR, ROOT
-from app.experiments import ANTIWINDUP, CONTROLLERS, JOINT_STEP_PARAMS, REFERENCES
+from app.experiments.registry import TYPES
 
-# The views a lesson may ask for; app/ui/views.py implements exactly these (a unit test checks).
+# The views a lesson may ask for; app/ui/views/ implements exactly these (a unit test checks).
 VIEW_NAMES = ("arm", "step_response", "root_locus_kp", "root_locus_kd", "bode", "readout", "exercise")
 VIEW_NAMES += ("pid_forms", "antiwindup_compare", "symmetric_optimum", "state_space_compare", "pole_map")
 VIEW_NAMES += ("motor_speed_step", "motor_bode", "motor_diagram", "motor_readout", "j_eff_motion", "disturbance_parts", "gear_sweep")
@@ -44,38 +45,11 @@ VIEW_NAMES += ("structure_compare", "pole_zero", "voltage", "voltage_filter", "r
 VIEW_NAMES += ("block_diagram",)
 
 # Buttons a lesson may offer (`actions:`, shown by the view "actions"), each with the sliders it
-# sets; app/ui/views_pd.py ACTION_RULES implements exactly these (a unit test checks).
+# sets; app/ui/views/pd.py ACTION_RULES implements exactly these (a unit test checks).
 ACTIONS: dict[str, tuple[str, ...]] = {"kd_for_critical_damping": ("Kd",)}
 # Plot views that may hold some gains fixed (`hold: {root_locus_kp: {Kd: 0}}`, the notes' K_p locus).
 HOLDABLE = {"root_locus_kp": ("Kd", "Ki"), "root_locus_kd": ("Kp", "Ki")}
 
-# Text-valued experiment fields a lesson may offer as a dropdown (`choices:`), with their allowed values.
-CHOICE_FIELDS: dict[str, tuple[str, ...]] = {"antiwindup": ANTIWINDUP}
-
-# Quantities an exercise may check; app/ui/model.py evaluates exactly these (a unit test checks).
-# "linear": from the linear model (known at once); "sim": from the simulated nonlinear robot.
-QUANTITIES: dict[str, tuple[str, str, str]] = {
-    "zeta": ("ζ of the closed loop (linear model)", "", "linear"),
-    "wn": ("ω_n of the closed loop (linear model)", "rad/s", "linear"),
-    "eps_pos": ("ε_pos predicted by the linear model", "rad", "linear"),
-    "overshoot_pct_pred": ("overshoot of the linear model", "%", "linear"),
-    "settling_time_pred": ("2 % settling time of the linear model", "s", "linear"),
-    "phase_margin": ("phase margin of the open loop", "deg", "linear"),
-    "overshoot_pct": ("overshoot of the simulated robot", "%", "sim"),
-    "settling_time": ("2 % settling time of the simulated robot", "s", "sim"),
-    "final_error": ("final error θ* − θ of the simulated robot", "rad", "sim"),
-    "abs_final_error": ("|θ* − θ| at the end of the simulation", "rad", "sim"),
-    "peak_voltage": ("largest armature voltage |v| of the simulation", "V", "sim"),
-    "eps_vel": ("ε_vel of the course formula on the ramp θ̇₁ = rate (linear model)", "rad", "linear"),
-    "reduction_ratio": ("(L/R)/(J_eff/B_m), the notes' test of the reduced motor model", "", "linear"),
-    "pole_ratio": ("|mechanical pole| / |electrical pole| of the motor with its load", "", "linear"),
-    "B_eff": ("B_eff = B_m + K_b K_m / R", "N·m·s/rad", "linear"),
-    "j_eff_spread": ("spread of J_eff(q), (max − min)/mean, over the joint ranges", "", "linear"),
-    "coupling_peak": ("peak of the coupling part Σ d_kj q̈_j (j ≠ k) along the motion", "N·m", "sim"),
-    "ti_td_ratio": ("T_i/T_d of the PID in standard form (a series form needs ≥ 4)", "", "linear"),
-}
-
-EXPERIMENTS = ("joint-step",)
 _LESSON_KEYS = {"id": True, "chapter": True, "title": True, "robot": True, "scenario": True,
                 "sliders": True, "views": True, "exercises": False, "choices": False,
                 "actions": False, "hold": False}
@@ -97,7 +71,7 @@ class LessonError(ValueError):
 # --- the lesson, as the rest of the program sees it ----------------------------------------
 @dataclass(frozen=True)
 class Slider:
-    """One slider. Values are SI (the JOINT_STEP_PARAMS unit); the slider shows value/scale, so
+    """One slider. Values are SI (the unit of the experiment's parameter); the slider shows value/scale, so
     that e.g. J_eff reads 4.48 with unit "10⁻⁴ kg·m²" and scale 1e-4."""
 
     name: str
@@ -122,7 +96,7 @@ class Slider:
 
 @dataclass(frozen=True)
 class Choice:
-    """A dropdown for a text-valued experiment field (CHOICE_FIELDS), e.g. the anti-windup."""
+    """A dropdown for a text-valued experiment field (its type's `choices`), e.g. the anti-windup."""
 
     name: str
     label: str
@@ -276,6 +250,7 @@ class _Doc:
     def __init__(self, where: str, first_line: int):
         self.where, self.first_line = where, first_line
         self.lines: dict[str, int] = {}
+        self.etype = None          # the scenario's experiment type, once read (its params, quantities, …)
 
     def error(self, path: str, message: str) -> LessonError:
         line = self.lines.get(path)
@@ -373,13 +348,14 @@ def _text(doc: _Doc, value: Any, path: str) -> str:
 
 
 def _param(doc: _Doc, name: Any, path: str) -> str:
-    if name not in JOINT_STEP_PARAMS:
-        raise doc.error(path, f"unknown parameter {name!r} (allowed: {', '.join(JOINT_STEP_PARAMS)})")
+    params = doc.etype.params
+    if name not in params:
+        raise doc.error(path, f"unknown parameter {name!r} of {doc.etype.name} (allowed: {', '.join(params)})")
     return name
 
 
 def _in_spec(doc: _Doc, name: str, value: float, path: str) -> float:
-    spec = JOINT_STEP_PARAMS[name]
+    spec = doc.etype.params[name]
     if not spec.lo <= value <= spec.hi:
         raise doc.error(path, f"{value:g} is outside the range of {name}: {spec.lo:g} … {spec.hi:g} "
                               f"{spec.unit}".rstrip())
@@ -397,12 +373,13 @@ def _scenario(doc: _Doc, raw: Any, robot_name: str) -> Scenario:
     from app.physics.robot import load_robot
 
     s = _keys(doc, raw, "scenario", _SCENARIO_KEYS)
-    if s["experiment"] not in EXPERIMENTS:
+    if s["experiment"] not in TYPES:
         raise doc.error("scenario.experiment", f"unknown experiment {s['experiment']!r} "
-                                               f"(allowed: {', '.join(EXPERIMENTS)})")
-    if s["controller"] not in CONTROLLERS:
+                                               f"(allowed: {', '.join(TYPES)})")
+    doc.etype = TYPES[s["experiment"]]
+    if s["controller"] not in doc.etype.controllers:
         raise doc.error("scenario.controller", f"unknown controller {s['controller']!r} "
-                                               f"(allowed: {', '.join(CONTROLLERS)})")
+                                               f"(allowed: {', '.join(doc.etype.controllers)})")
     robot = load_robot(robot_name)
     joint = s["joint"]
     if isinstance(joint, bool) or not isinstance(joint, int) or not 1 <= joint <= robot.nq:
@@ -420,8 +397,9 @@ def _scenario(doc: _Doc, raw: Any, robot_name: str) -> Scenario:
         _param(doc, name, path)
         pairs.append((name, _in_spec(doc, name, _number(doc, value, path), path)))
     reference, pose = s.get("reference", "step"), s.get("target_pose")
-    if reference not in REFERENCES:
-        raise doc.error("scenario.reference", f"unknown reference {reference!r} (allowed: {', '.join(REFERENCES)})")
+    if reference not in doc.etype.references:
+        raise doc.error("scenario.reference", f"unknown reference {reference!r} "
+                                              f"(allowed: {', '.join(doc.etype.references)})")
     if (reference == "pose") != (pose is not None) or (pose is not None and pose not in robot.poses):
         raise doc.error("scenario.target_pose", f"reference 'pose' needs target_pose, one of the poses of "
                                                 f"{robot.name}: {', '.join(robot.poses)} (and only it); got {pose!r}")
@@ -456,15 +434,16 @@ def _choice(doc: _Doc, raw: Any, i: int) -> Choice:
     path = f"choices[{i}]"
     c = _keys(doc, raw, path, _CHOICE_KEYS)
     name = c["name"]
-    if name not in CHOICE_FIELDS:
-        raise doc.error(f"{path}.name", f"unknown choice {name!r} (allowed: {', '.join(CHOICE_FIELDS)})")
+    choices = doc.etype.choices
+    if name not in choices:
+        raise doc.error(f"{path}.name", f"unknown choice {name!r} (allowed: {', '.join(choices)})")
     options = c["options"]
     if not isinstance(options, list) or not options:
         raise doc.error(f"{path}.options", "must be a non-empty list")
     for j, o in enumerate(options):
-        if o not in CHOICE_FIELDS[name] or options.index(o) != j:
+        if o not in choices[name] or options.index(o) != j:
             raise doc.error(f"{path}.options[{j}]", f"{o!r} is not a value of {name} or is given twice "
-                                                     f"(allowed: {', '.join(CHOICE_FIELDS[name])})")
+                                                     f"(allowed: {', '.join(choices[name])})")
     if c["initial"] not in options:
         raise doc.error(f"{path}.initial", f"must be one of the options {', '.join(options)}, got {c['initial']!r}")
     group = _text(doc, c.get("group", "Parameters"), f"{path}.group")
@@ -477,9 +456,10 @@ def _exercise(doc: _Doc, raw: Any, i: int, sliders: dict[str, Slider]) -> Exerci
     question = _math(doc, _text(doc, e["question"], f"{path}.question"), f"{path}.question")
     c = _keys(doc, e["check"], f"{path}.check", _CHECK_KEYS)
     quantity = c["quantity"]
-    if quantity not in QUANTITIES:
-        raise doc.error(f"{path}.check.quantity", f"unknown quantity {quantity!r} "
-                                                   f"(allowed: {', '.join(QUANTITIES)})")
+    quantities = doc.etype.quantities
+    if quantity not in quantities:
+        raise doc.error(f"{path}.check.quantity", f"unknown quantity {quantity!r} of {doc.etype.name} "
+                                                   f"(allowed: {', '.join(quantities)})")
     values = {k: _number(doc, c[k], f"{path}.check.{k}") for k in ("target", "tol", "min", "max") if k in c}
     if ("target" in values) != ("tol" in values):
         raise doc.error(f"{path}.check", "give target and tol together")

@@ -19,7 +19,7 @@ import time
 
 from playwright.sync_api import sync_playwright
 
-from app.ui import browser as B
+from app.headless import browser as B
 
 _ARM_KEY_JS = r"""
 () => { window.__armlabKeyAt = null;

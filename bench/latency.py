@@ -9,7 +9,7 @@ client that speaks viser's protocol, app/ui/wsclient.py, in a process of its own
 - inside the session: slider → linear figures sent (root loci, Bode, prediction, readout), the
   simulation, the drawing of its results;
 - baseline, measured in the same run: the page's computation called directly in one thread,
-  without a server or a pool (model.analyse, the page's simulation and every variant its views
+  without a server or a pool (joint_step.analyse, the page's simulation and every variant its views
   draw, the step / locus / Bode figures), so the ratio says what the server and the pool change;
 - a class: --students students (processes) dragging their slider at once (each one's round
   trips), with the simulation pool and without.
@@ -37,9 +37,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from app.ui import figures, model  # noqa: E402
+from app.experiments import joint_step
+from app import figures  # noqa: E402
 from app.ui.server import LabServer  # noqa: E402
-from app.ui.wsclient import LabClient  # noqa: E402
+from app.headless.wsclient import LabClient  # noqa: E402
 
 
 def percentile(xs: list[float], p: float) -> float:
@@ -84,9 +85,9 @@ def cold() -> None:
     """Forget every cached result (loci, loop algebra, simulations): each configuration, and
     the baseline, starts cold."""
     from app.analysis.joint_loop import clear_caches
-    from app.ui import variants
+    from app.page import variants
 
-    model._locus.cache_clear()
+    joint_step._locus.cache_clear()
     clear_caches()
     variants.RESULTS.clear()
 
@@ -94,7 +95,7 @@ def cold() -> None:
 def student(url: str, label: str, values: list[float]) -> list[float]:
     """A headless student: connect, wait for the page, move the slider through `values`, one
     change after the page showed the previous one; each round trip in seconds."""
-    from app.ui.wsclient import LabClient
+    from app.headless.wsclient import LabClient
 
     out = []
     with LabClient(url) as client:
@@ -140,7 +141,7 @@ def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int |
            "  in the session: then waiting for the simulations": [s["simulate"] for s in stats],
            "  in the session: then drawing them": [s["draw"] for s in stats]}
     if baseline:
-        from app.ui import variants
+        from app.page import variants
 
         times = []
         cold()
@@ -148,9 +149,9 @@ def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int |
             values[spec.name] = v * spec.scale
             variants.RESULTS.clear()
             t0 = time.perf_counter()
-            exp = model.experiment(lesson, values)
-            a = model.analyse(exp)
-            s = model.simulation(a, *variants.run(exp))
+            exp = joint_step.from_lesson(lesson, values)
+            a = joint_step.analyse(exp)
+            s = joint_step.simulation(a, *variants.run(exp))
             for job in {variants.key(*j): j for view in views for j in view.variants(a)}.values():
                 variants.run(*job)
             for fig in (figures.step_response_spec(a, s), figures.root_locus_spec(a, "Kp"),
@@ -204,7 +205,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-browser", action="store_true", help="skip the Chromium measurements")
     args = ap.parse_args(argv)
 
-    from app.ui.simpool import default_processes
+    from app.page.pool import default_processes
 
     if args.all:
         from app.lessons import load_lessons
@@ -246,7 +247,7 @@ def main(argv: list[str] | None = None) -> int:
     if browser is None:
         print("browser part unavailable (bench/browser.py with e2e_latency and time_to_ready not found)")
         return 0
-    from app.ui import browser as B
+    from app.headless import browser as B
 
     extra = ["--lesson", args.lesson] if args.lesson else []
     argv_serve = [sys.executable, "-m", "app.cli", "serve", "--host", "127.0.0.1", "--port", str(B.free_port()), *extra]

@@ -53,7 +53,7 @@ class RunningLab:
     port: int
     lessons: dict[str, Lesson]
     default_lesson: str
-    sims: object = None                  # app.ui.simpool.SimPool or None
+    sims: object = None                  # app.page.pool.SimPool or None
     sessions: dict = field(default_factory=dict)
 
     @property
@@ -84,9 +84,9 @@ class LabServer:
     """Loads and checks every lesson at construction (a malformed file raises LessonError)."""
 
     def __init__(self, lessons_dir: Path = LESSONS_DIR, sim_processes: int | None = None):
-        """sim_processes: worker processes for the simulations (None: simpool.default_processes();
+        """sim_processes: worker processes for the simulations (None: pool.default_processes();
         0: simulate in the sessions' own threads)."""
-        from app.ui.simpool import default_processes
+        from app.page.pool import default_processes
 
         self.lessons_dir = Path(lessons_dir)
         self.lessons = load_lessons(self.lessons_dir)
@@ -95,11 +95,14 @@ class LabServer:
     def warm_up(self) -> None:
         """Compute each lesson once at its initial values, so that the first student does not pay
         for first-use costs (robot sampling, plotly's JSON encoder, python-control)."""
-        from app.ui import figures, model
+        from app.experiments.registry import get
+        from app import figures
 
         for lesson in self.lessons.values():
-            a = model.analyse(model.experiment(lesson, lesson.initial_values()))
-            figures.to_json(figures.step_response_spec(a, model.simulate(a)))
+            etype = get(lesson.scenario.experiment)
+            a = etype.analyse(etype.from_lesson(lesson, lesson.initial_values()))
+            s = etype.simulation(a, *etype.run_job(a.exp))
+            figures.to_json(figures.step_response_spec(a, s))
             for gain in ("Kp", "Kd"):
                 figures.to_json(figures.root_locus_spec(a, gain))
             figures.to_json(figures.bode_spec(a))
@@ -118,12 +121,13 @@ class LabServer:
         check_port_free(host, port)
         sims = None
         if self.sim_processes > 0:
-            from app.ui.simpool import SimPool
+            from app.page.pool import SimPool
 
-            from app.ui import model
+            from app.experiments.registry import get
 
             sims = SimPool(self.sim_processes)
-            jobs = [(model.experiment(le, le.initial_values()), None) for le in self.lessons.values()]
+            jobs = [(get(le.scenario.experiment).from_lesson(le, le.initial_values()), None)
+                    for le in self.lessons.values()]
             warming = threading.Thread(target=sims.warm_up, args=(jobs,), daemon=True)
             warming.start()                    # the workers start while this process warms up
         if warm_up:

@@ -25,7 +25,10 @@ from typing import Any, Callable
 
 from app.lessons import Lesson, Slider
 from app.params import ParamError
-from app.ui import figures, model, scene, variants
+from app.page import variants
+from app.experiments.registry import get as experiment_type
+from app import figures
+from app.ui import scene
 from app.ui.views import PLOTS, VIEWS, View, ViewContext
 
 log = logging.getLogger("armlab.ui")
@@ -117,7 +120,7 @@ class Session:
 
     def __init__(self, client, lessons: dict[str, Lesson], default_lesson: str, sims=None):
         self.client = client
-        self.sims = sims                              # app.ui.simpool.SimPool, or None: simulate here
+        self.sims = sims                              # app.page.pool.SimPool, or None: simulate here
         self.lessons = lessons
         self.lesson: Lesson | None = None
         self.values: dict[str, float] = {}
@@ -251,11 +254,12 @@ class Session:
             return False                                  # values of a lesson left meanwhile
         t0 = time.perf_counter()
         self._set_status(STATUS_COMPUTING, 10.0)
-        exp = model.experiment(self.lesson, values)
+        etype = experiment_type(self.lesson.scenario.experiment)
+        exp = etype.from_lesson(self.lesson, values)
         batch = variants.Batch(self.sims, stale=lambda: self.inbox.pending() or self._closed)
         try:
             batch.submit([(exp, None)])
-            a = model.analyse(exp)
+            a = etype.analyse(exp)
             batch.submit([job for view in self._views for job in view.variants(a)])
             for view in self._views:
                 view.linear(a)
@@ -266,7 +270,7 @@ class Session:
             self._set_status(STATUS_COMPUTING, 50.0)
             if not batch.collect():
                 return False
-            s = model.simulation(a, *batch.result(exp))
+            s = etype.simulation(a, *batch.result(exp))
         finally:
             batch.cancel()                                # no-ops once they ran
         t2 = time.perf_counter()

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from app.ui import browser as B
+from app.headless import browser as B
 
 SCREENSHOTS = Path(os.environ.get("ARMLAB_SCREENSHOTS", Path(__file__).parent / "screenshots"))
 _HERE = Path(__file__).parent

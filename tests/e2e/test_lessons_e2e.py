@@ -15,7 +15,7 @@ import pytest
 
 from app.lessons import load_lessons
 from app.physics.robot import load_robot
-from app.ui import browser as B
+from app.headless import browser as B
 from app.ui.scene import HOLD_END_S, HOLD_START_S
 from app.ui.views import PLOTS
 

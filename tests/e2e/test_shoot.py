@@ -12,7 +12,7 @@ import pytest
 
 from app.cli import main
 from app.lessons import load_lessons
-from app.ui import browser as B
+from app.headless import browser as B
 
 ROOT = Path(__file__).resolve().parents[2]
 LESSONS = load_lessons()

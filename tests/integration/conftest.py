@@ -8,7 +8,7 @@ import time
 import pytest
 
 from app.ui.server import LabServer
-from app.ui.wsclient import LabClient
+from app.headless.wsclient import LabClient
 
 
 def pytest_configure(config):

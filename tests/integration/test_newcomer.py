@@ -23,7 +23,7 @@ from pathlib import Path
 import pytest
 
 from app import ROOT
-from app.ui.wsclient import LabClient
+from app.headless.wsclient import LabClient
 
 README_SERVE = "bash scripts/serve"          # the README's first command (checked below)
 SYSTEM_DIRS = ("/usr/bin", "/bin", "/usr/local/bin")

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from app.ui import figures_pid
+from app.figures import pid as figures_pid
 from app.ui.session import STORAGE_KEY
-from app.ui.views_pid import SymmetricOptimumView
+from app.ui.views.pid import SymmetricOptimumView
 
 from .conftest import wait_until
 

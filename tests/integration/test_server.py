@@ -62,18 +62,18 @@ def test_two_sessions_are_independent(connect):
 
 
 def test_marked_poles_follow_the_slider(connect):
-    from app.ui import model
+    from app.experiments import joint_step
 
     a, sa = connect()
     a.set_slider("K_d", 0.2)
     a.wait_status(2)
-    poles = linear.closed_loop_poles(model.analyse(model.experiment(sa.lesson, sa.values)).loop)
+    poles = linear.closed_loop_poles(joint_step.analyse(joint_step.from_lesson(sa.lesson, sa.values)).loop)
     x, y = trace(plot(a, "Root locus against K_p"), "current poles")
     np.testing.assert_allclose(np.sort_complex(x + 1j * y), poles, rtol=1e-9, atol=1e-9)
 
 
 def test_figures_are_sent_only_when_they_change(connect):
-    from app.ui.views import RootLocusView, StepResponseView
+    from app.ui.views.core import RootLocusView, StepResponseView
 
     a, sa = connect()
     loci = [v for v in sa.views if isinstance(v, RootLocusView)]
@@ -249,8 +249,8 @@ def test_simulations_in_worker_processes_give_the_same_page(lesson, monkeypatch)
     figures, byte for byte. In-thread, no view simulates while drawing: every extra run a view
     draws (other structure, ramp, anti-windups, designs) was named in its variants() and
     simulated with the page's own."""
-    from app.ui import variants
-    from app.ui.wsclient import LabClient
+    from app.page import variants
+    from app.headless.wsclient import LabClient
 
     undeclared = []
     real = variants.run
@@ -291,7 +291,7 @@ def test_a_dead_simulation_worker_is_replaced():
     import os
     import signal
 
-    from app.ui.wsclient import LabClient
+    from app.headless.wsclient import LabClient
 
     lab = LabServer(sim_processes=1).start("pid", port=free_port(), warm_up=False)
     try:
@@ -343,7 +343,7 @@ def _alive(pid: int) -> bool:
 def test_a_stopped_server_leaves_no_simulation_worker_behind(how):
     """`armlab serve` stopped by SIGTERM shuts its pool down and exits 0; killed outright
     (SIGKILL: nothing of it runs), its workers notice that their parent is gone and exit."""
-    from app.ui import browser as B
+    from app.headless import browser as B
 
     with B.ServeProcess([*B.serve_argv(), "--lesson", "pid"]) as srv:
         proc = srv.proc

@@ -139,15 +139,15 @@ def test_rest_state_is_an_equilibrium_of_the_simulated_robot(controller):
     """The arm starts where its loops hold it against gravity: held there, it does not move."""
     import numpy as np
 
-    from app import experiments
+    from app.experiments import joint_step
     from app.physics.simulator import Simulator
     from app.references import Step
 
-    exp, loops = experiments.resolve(experiments.load("puma560", joint=1, controller=controller, coulomb=0.0))
+    exp, loops = joint_step.resolve(joint_step.load("puma560", joint=1, controller=controller, coulomb=0.0))
     q0 = exp.robot.q_home()
-    ctrl = experiments.make_joint_controller(exp, loops)
-    q, i, preload = experiments.rest_state(exp, loops, q0, ctrl)
-    experiments.preload_controller(ctrl, preload)
+    ctrl = joint_step.make_joint_controller(exp, loops)
+    q, i, preload = joint_step.rest_state(exp, loops, q0, ctrl)
+    joint_step.preload_controller(ctrl, preload)
     res = Simulator(exp.robot, "voltage", dt=1e-3).run(ctrl, Step(q0, q0), 1.0, q0=q, i0=i)
     assert np.max(np.abs(res.q - q)) < 1e-9
     if controller == "observer":       # the estimate stays where it started, off the true state

@@ -12,13 +12,14 @@ import re
 import plotly.graph_objects as go
 import pytest
 
-import app.ui.views  # noqa: F401  (registers the views)
+import app.ui.views  # noqa: F401
 from app.lessons import VIEW_NAMES, load_lessons
-from app.ui import figures, model
-from app.ui import figures_diagram as fd
-from app.ui.figures_diagram import RAD, Structure, block_diagram_spec, structure_of
+from app.experiments import joint_step
+from app import figures
+from app.figures import diagram as fd
+from app.figures.diagram import RAD, Structure, block_diagram_spec, structure_of
 from app.ui.views import PLOTS, VIEWS, ViewContext
-from app.ui.views_diagram import BlockDiagramView
+from app.ui.views.diagram import BlockDiagramView
 
 ALL = fd.ERROR_LAWS + fd.STATE_LAWS
 KP, KD, KI = "K<sub>p</sub>", "K<sub>d</sub>", "K<sub>i</sub>"
@@ -30,7 +31,7 @@ def lessons():
 
 
 def analysis(lesson, **values):
-    return model.analyse(model.experiment(lesson, {**lesson.initial_values(), **values}))
+    return joint_step.analyse(joint_step.from_lesson(lesson, {**lesson.initial_values(), **values}))
 
 
 # --- reading a spec back ------------------------------------------------------------------------

@@ -11,10 +11,14 @@ import numpy as np
 import plotly.graph_objects as go
 import pytest
 
+from app.analysis.step import step_response
 from app.analysis import linear
 from app.lessons import load_lessons
 from app.physics.robot import load_robot
-from app.ui import figures, model
+from app.experiments import joint_step
+from app.page import exercises
+from app import figures
+from app.figures import common as fcommon
 from app.ui.session import Inbox
 
 
@@ -24,7 +28,7 @@ def lesson():
 
 
 def analysis(lesson, **values):
-    return model.analyse(model.experiment(lesson, {**lesson.initial_values(), **values}))
+    return joint_step.analyse(joint_step.from_lesson(lesson, {**lesson.initial_values(), **values}))
 
 
 def trace(fig: go.Figure, name: str):
@@ -92,12 +96,12 @@ def test_fast_step_response_is_exact(num, den):
     t = np.linspace(0.0, 6.0, 301)
     F = ct.tf(num, den)
     want = np.asarray(ct.step_response(F, T=t).outputs)
-    np.testing.assert_allclose(model.step_response(F, t), want, rtol=1e-9, atol=1e-11)
+    np.testing.assert_allclose(step_response(F, t), want, rtol=1e-9, atol=1e-11)
 
 
 def test_step_figure_draws_the_simulation(lesson):
     a = analysis(lesson)
-    s = model.simulate(a)
+    s = joint_step.simulate_analysis(a)
     fig = figures.step_response(a, s)
     sim = trace(fig, "simulated robot")
     x, y = np.asarray(sim.x), np.asarray(sim.y)
@@ -122,9 +126,9 @@ def test_zeta_wn_follow_the_course_formulas(lesson):
     kd = linear.kd_for_critical_damping(act, J, 20.0).value
     b = analysis(lesson, Kp=20.0, Kd=kd, Ki=0.0)
     assert b.zeta_wn[0] == pytest.approx(1.0, abs=1e-9)
-    ok = [passed for _, passed in figures.exercises(lesson, b, None, model.values_of(b))]
+    ok = [passed for _, passed in figures.exercises(lesson, exercises.evaluate(lesson, b, None, joint_step.values_of(b)))]
     assert ok[0] is True                                       # "set K_d for ζ = 1" is met
-    ok = [passed for _, passed in figures.exercises(lesson, a, None, model.values_of(a))]
+    ok = [passed for _, passed in figures.exercises(lesson, exercises.evaluate(lesson, a, None, joint_step.values_of(a)))]
     assert ok[0] is False
 
 
@@ -145,7 +149,7 @@ def test_bode_annotates_the_margins(lesson):
 def test_unstable_loop_is_said_not_drawn_as_nan(lesson):
     a = analysis(lesson, Kp=5.0, Kd=0.0, Ki=2000.0)
     assert not a.stable and a.zeta_wn is not None
-    s = model.simulate(a)
+    s = joint_step.simulate_analysis(a)
     for fig in (figures.step_response(a, s), figures.root_locus(a, "Kp"), figures.bode(a)):
         assert_valid_and_finite(fig)
         assert "UNSTABLE" in " ".join(n.text for n in fig.layout.annotations)
@@ -155,7 +159,7 @@ def test_unstable_loop_is_said_not_drawn_as_nan(lesson):
 
 def test_every_axis_has_a_unit(lesson):
     a = analysis(lesson)
-    for fig in (figures.step_response(a, model.simulate(a)), figures.root_locus(a, "Kp"), figures.bode(a)):
+    for fig in (figures.step_response(a, joint_step.simulate_analysis(a)), figures.root_locus(a, "Kp"), figures.bode(a)):
         titled = [fig.layout[k].title.text for k in fig.layout
                   if k.startswith(("xaxis", "yaxis")) and fig.layout[k].title.text]
         assert titled and all("[" in t and "]" in t for t in titled), titled
@@ -163,11 +167,11 @@ def test_every_axis_has_a_unit(lesson):
 
 def test_j_eff_range_scales_with_the_gear(lesson):
     puma = load_robot("puma560")
-    from app.experiments import with_gear
+    from app.experiments.joint_step import with_gear
 
     for r in (0.005, 0.02, 0.05):
         geared = with_gear(puma, 1, r)
-        got = model.j_eff_range(geared, 1)
+        got = joint_step.j_eff_range(geared, 1)
         want = geared.j_eff_range(1)                            # sampled anew on the geared robot
         # the same samples, so the same mean; the extremes are refined by a local search, whose
         # end point depends a little on the scaling of the objective
@@ -178,7 +182,7 @@ def test_j_eff_range_scales_with_the_gear(lesson):
 
 def test_readout_reports_the_analysis(lesson):
     a = analysis(lesson)
-    s = model.simulate(a)
+    s = joint_step.simulate_analysis(a)
     text = figures.readout(a, s)
     assert figures.fmt(a.zeta_wn[0]) in text and figures.fmt(a.eps_pos) in text
     assert figures.fmt(s.metrics["overshoot_pct"]) in text
@@ -190,7 +194,7 @@ def test_thinning_keeps_every_extreme_and_draws_only_samples():
     y = np.exp(-3 * t) * np.sin(40 * t)
     y[777] = 5.0                                  # a one-sample spike (a derivative kick)
     v = -np.cos(7 * t)
-    x2, y2, v2 = figures._thin(t, y, v, n=500)
+    x2, y2, v2 = fcommon._thin(t, y, v, n=500)
     assert len(x2) <= 502 and np.all(np.diff(x2) > 0)
     idx = np.searchsorted(t, x2)
     np.testing.assert_array_equal(t[idx], x2)     # every point drawn is a sample
@@ -205,12 +209,12 @@ def test_thinning_keeps_every_extreme_and_draws_only_samples():
             block = full[k:k + size]
             assert block.max() in drawn and block.min() in drawn
     ts, ys = t[:100], y[:100]
-    assert all(a is b for a, b in zip(figures._thin(ts, ys, n=500), (ts, ys)))   # short: as it is
+    assert all(a is b for a, b in zip(fcommon._thin(ts, ys, n=500), (ts, ys)))   # short: as it is
 
 
 def test_step_figure_draws_the_simulated_overshoot_exactly(lesson):
     a = analysis(lesson, Kd=0.02)                 # underdamped: a clear overshoot
-    s = model.simulate(a)
+    s = joint_step.simulate_analysis(a)
     sim, volt = trace(figures.step_response(a, s), "simulated robot"), trace(figures.step_response(a, s), "voltage v")
     assert len(s.t) > figures.MAX_POINTS >= len(sim.x) - 2
     assert max(sim.y) == s.theta.max() and min(volt.y) == s.v.min() and max(volt.y) == s.v.max()
@@ -218,7 +222,7 @@ def test_step_figure_draws_the_simulated_overshoot_exactly(lesson):
 
 def test_figure_json_is_small_enough_to_resend(lesson):
     a = analysis(lesson)
-    s = model.simulate(a)
+    s = joint_step.simulate_analysis(a)
     sizes = [len(f.to_json()) for f in (figures.step_response(a, s), figures.root_locus(a, "Kp"),
                                         figures.root_locus(a, "Kd"), figures.bode(a))]
     assert max(sizes) < 120_000, sizes
@@ -253,7 +257,7 @@ def _decoded(v):
 def test_fast_json_is_plotlys_json(lesson):
     """What the page receives (figures.to_json of a spec) is what plotly.py would send."""
     a = analysis(lesson)
-    s = model.simulate(a)
+    s = joint_step.simulate_analysis(a)
     for spec in (figures.step_response_spec(a, s), figures.root_locus_spec(a, "Kp"), figures.bode_spec(a)):
         ours, theirs = json.loads(figures.to_json(spec)), json.loads(figures.figure(spec).to_json())
         assert ours["layout"] == theirs["layout"] and len(ours["data"]) == len(theirs["data"])
@@ -268,7 +272,7 @@ def test_fast_json_is_plotlys_json(lesson):
 
 
 def test_an_overshoot_below_the_metrics_rounding_reads_zero():
-    from app.ui.figures import pct
+    from app.figures.tables import pct
 
     assert pct(4.96e-7) == "0" and pct(-1e-4) == "0"
     assert pct(0.233) == "0.233" and pct(12.0) == "12" and pct(None) == "—"

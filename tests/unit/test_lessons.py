@@ -8,8 +8,8 @@ import textwrap
 import pytest
 
 from app import LESSONS_DIR
-from app.experiments import JOINT_STEP_PARAMS
-from app.lessons import QUANTITIES, VIEW_NAMES, LessonError, chapter_key, load_lesson, load_lessons, \
+from app.experiments.joint_step import JOINT_STEP_PARAMS, QUANTITIES
+from app.lessons import VIEW_NAMES, LessonError, chapter_key, load_lesson, load_lessons, \
     markdown_with_mathml
 
 GOOD = """\
@@ -69,24 +69,30 @@ def test_every_lesson_file_loads():
 
 
 def test_registries_match_the_ui():
-    from app.ui.model import QUANTITY_GETTERS
+    from app.experiments.registry import TYPES, get
     from app.ui.views import VIEWS
 
     assert set(VIEWS) == set(VIEW_NAMES)
-    assert set(QUANTITY_GETTERS) == set(QUANTITIES)
+    assert get("joint-step").quantities is QUANTITIES
+    for etype in TYPES.values():
+        for name, q in etype.quantities.items():
+            assert q.name == name and q.kind in ("linear", "sim") and q.label and callable(q.get)
 
 
 def test_every_lesson_computes_at_its_initial_values():
-    from app.ui import figures, model
+    from app import figures
+    from app.experiments import joint_step
+    from app.page import exercises
 
     for le in load_lessons().values():
-        a = model.analyse(model.experiment(le, le.initial_values()))
-        s = model.simulate(a)
+        a = joint_step.analyse(joint_step.from_lesson(le, le.initial_values()))
+        s = joint_step.simulate_analysis(a)
         assert s.metrics["stable"] and a.stable
         for name in QUANTITIES:
-            value = model.quantity(name, a, s)
+            value = joint_step.quantity(name, a, s)
             assert value is None or value == value          # never NaN
-        assert len(figures.exercises(le, a, s, model.values_of(a))) == len(le.exercises)
+        states = exercises.evaluate(le, a, s, joint_step.values_of(a))
+        assert len(figures.exercises(le, states)) == len(le.exercises)
 
 
 def test_first_lesson_is_the_geared_joint():

@@ -9,10 +9,11 @@ import pickle
 import numpy as np
 import pytest
 
-from app import experiments
+from app.experiments import joint_step
 from app.lessons import load_lessons
 from app.physics.robot import load_robot
-from app.ui import model, variants
+from app.page import variants
+from app.experiments import joint_step
 
 
 @pytest.fixture(scope="module")
@@ -29,7 +30,7 @@ def same_result(r1, r2) -> None:
 
 def test_a_robot_pickles_as_its_file_and_motors():
     base = load_robot("puma560")
-    geared = experiments.with_gear(base, 1, 0.02)
+    geared = joint_step.with_gear(base, 1, 0.02)
     back = pickle.loads(pickle.dumps(geared))
     assert back.actuators == geared.actuators and back.actuators[1].r == 0.02
     assert back.source == base.source and back.model.nq == 6
@@ -39,15 +40,15 @@ def test_a_robot_pickles_as_its_file_and_motors():
 
 def test_a_pickled_job_simulates_the_same(lessons):
     le = lessons["geared-joint"]
-    exp = model.experiment(le, {**le.initial_values(), "r": 0.02, "Kp": 30.0})
+    exp = joint_step.from_lesson(le, {**le.initial_values(), "r": 0.02, "Kp": 30.0})
     job = pickle.loads(pickle.dumps((exp, None)))
-    same_result(variants.run(*job), model.run_simulation(exp))
+    same_result(variants.run(*job), joint_step.run_job(exp))
 
 
 def test_batch_without_pool_runs_every_job_once(lessons, monkeypatch):
     le = lessons["pid"]
-    exp = model.experiment(le, {**le.initial_values(), "Kp": 25.0})
-    a = model.analyse(exp)
+    exp = joint_step.from_lesson(le, {**le.initial_values(), "Kp": 25.0})
+    a = joint_step.analyse(exp)
     calls = []
     real = variants.run
     monkeypatch.setattr(variants, "run", lambda e, lp=None: calls.append(e) or real(e, lp))
@@ -68,7 +69,7 @@ def test_batch_without_pool_runs_every_job_once(lessons, monkeypatch):
 
 def test_a_stale_batch_stops(lessons):
     le = lessons["pid"]
-    exp = model.experiment(le, {**le.initial_values(), "Kp": 26.0})
+    exp = joint_step.from_lesson(le, {**le.initial_values(), "Kp": 26.0})
     variants.RESULTS.clear()
     b = variants.Batch(stale=lambda: True)
     b.submit([(exp, None)])

@@ -1,5 +1,5 @@
 """The actuated-joint and effective-inertia figures against the analysis functions they draw
-(app.analysis.motor_models.compare_motor_models, app.analysis.coupling, model.j_eff_range) and
+(app.analysis.motor_models.compare_motor_models, app.analysis.coupling, joint_step.j_eff_range) and
 the course's formulas (final speed K_m/(R B_m + K_b K_m), B_eff = B_m + K_b K_m/R, J_eff =
 J_m + r² d_kk, τ_k = d_kk q̈_k + d_k). No browser."""
 from __future__ import annotations
@@ -12,14 +12,17 @@ import pinocchio as pin
 import plotly.graph_objects as go
 import pytest
 
-import app.ui.views  # noqa: F401  (registers the views before views_joint is imported alone)
+import app.ui.views  # noqa: F401
 from app.analysis import coupling, linear
 from app.analysis.joint_loop import reduction_check
 from app.analysis.motor_models import compare_motor_models
-from app.experiments import with_gear
+from app.experiments.joint_step import with_gear
 from app.lessons import load_lessons
 from app.references import Quintic
-from app.ui import figures, figures_joint as fj, model
+from app.experiments import joint_step
+from app.experiments.joint_step import motion as js_motion
+from app import figures
+from app.figures import joint as fj
 from app.ui.views import PLOTS, VIEWS
 
 
@@ -29,7 +32,7 @@ def lessons():
 
 
 def analysis(lesson, **values):
-    return model.analyse(model.experiment(lesson, {**lesson.initial_values(), **values}))
+    return joint_step.analyse(joint_step.from_lesson(lesson, {**lesson.initial_values(), **values}))
 
 
 def traces(spec: dict, name: str) -> list[dict]:
@@ -121,14 +124,14 @@ def test_motor_quantities_are_the_course_formulas(lessons):
         a = analysis(le, **values)
         act, J = a.actuator, a.exp.J_eff
         assert J == pytest.approx(act.Jm + act.r**2 * 0.1352, rel=1e-3)           # d_11 of the pendulum
-        assert model.quantity("B_eff", a, None) == pytest.approx(act.Bm + act.Kb * act.Km / act.R, rel=1e-14)
-        assert model.quantity("reduction_ratio", a, None) == pytest.approx((act.L / act.R) / (J / act.Bm) if act.Bm else 0.0,
+        assert joint_step.quantity("B_eff", a, None) == pytest.approx(act.Bm + act.Kb * act.Km / act.R, rel=1e-14)
+        assert joint_step.quantity("reduction_ratio", a, None) == pytest.approx((act.L / act.R) / (J / act.Bm) if act.Bm else 0.0,
                                                                            rel=1e-12)
         qa, qb, qc = act.L * J, act.L * act.Bm + act.R * J, act.R * act.Bm + act.Kb * act.Km
         roots = np.roots([qa, qb, qc])
         ratio = 1.0 if np.iscomplexobj(roots) and abs(roots[0].imag) > 0 else \
             float(np.min(np.abs(roots)) / np.max(np.abs(roots)))
-        assert model.quantity("pole_ratio", a, None) == pytest.approx(ratio, rel=1e-9)
+        assert joint_step.quantity("pole_ratio", a, None) == pytest.approx(ratio, rel=1e-9)
 
 
 def test_actuated_joint_text_and_exercises_hold(lessons):
@@ -144,15 +147,15 @@ def test_actuated_joint_text_and_exercises_hold(lessons):
     full = lambda L: dataclasses.replace(analysis(le, L=L).loop, model="full")   # noqa: E731
     assert linear.is_stable(full(0.019)) and not linear.is_stable(full(0.021))   # "near 20 mH"
     # exercise 1: the largest L with pole ratio < 0.1 lies on the slider grid (0.01 mH)
-    assert 0.09 <= model.quantity("pole_ratio", analysis(le, L=0.84e-3), None) <= 0.1
-    assert model.quantity("pole_ratio", analysis(le, L=0.86e-3), None) > 0.1
+    assert 0.09 <= joint_step.quantity("pole_ratio", analysis(le, L=0.84e-3), None) <= 0.1
+    assert joint_step.quantity("pole_ratio", analysis(le, L=0.86e-3), None) > 0.1
     # exercise 2: R = K_b K_m / (0.05 − B_m) ≈ 1.057 Ω
     R = act.Kb * act.Km / (0.05 - act.Bm)
-    assert abs(model.quantity("B_eff", analysis(le, R=round(R, 2)), None) - 0.05) <= 0.0005
+    assert abs(joint_step.quantity("B_eff", analysis(le, R=round(R, 2)), None) - 0.05) <= 0.0005
     # exercise 3: the simulated joint overshoots > 20 % at L = 10 mH (reduced model: ~7 %)
     a10 = analysis(le, L=0.01)
-    s10 = model.simulate(a10)
-    assert model.quantity("overshoot_pct", a10, s10) > 20 > 3 * a10.metrics.overshoot_pct
+    s10 = joint_step.simulate_analysis(a10)
+    assert joint_step.quantity("overshoot_pct", a10, s10) > 20 > 3 * a10.metrics.overshoot_pct
 
 
 def test_readout_states_the_numbers(lessons):
@@ -170,7 +173,7 @@ def test_readout_states_the_numbers(lessons):
 def motion_run(lessons):
     le = lessons["effective-inertia"]
     a = analysis(le)
-    return a, model.simulate(a)
+    return a, joint_step.simulate_analysis(a)
 
 
 def test_j_eff_motion_figure(motion_run):
@@ -179,13 +182,13 @@ def test_j_eff_motion_figure(motion_run):
     spec = fj.j_eff_motion_spec(a, s)
     valid(spec)
     curve, = traces(spec, f"J_eff(q(t)), joint {k + 1}")
-    m = fj.motion(a, s)
+    m = js_motion.motion(a, s)
     expected = coupling.j_eff_along(a.exp.robot, k, m.q)
     np.testing.assert_allclose(np.asarray(curve["y"]) * fj.J_SCALE, expected, rtol=1e-12)
     act = a.actuator
     D = np.array([a.exp.robot.mass_matrix(q)[k, k] for q in m.q])
     np.testing.assert_allclose(expected, act.Jm + act.r**2 * D, rtol=1e-12)      # J_m + r² d_kk(q)
-    rng = model.j_eff_range(a.exp.robot, k)
+    rng = joint_step.j_eff_range(a.exp.robot, k)
     lines = sorted(sh["y0"] * fj.J_SCALE for sh in spec["layout"]["shapes"])
     np.testing.assert_allclose(lines, [rng.min, rng.mean, rng.worst], rtol=1e-12)
     # the motion stays inside the range over the joint limits; robot.j_eff_range finds its extremes
@@ -200,7 +203,7 @@ def test_disturbance_parts_sum_to_the_inverse_dynamics(motion_run):
     body model, so it holds to rounding (1e-9 of the torques), whatever q̈ is."""
     a, s = motion_run
     k = a.exp.joint
-    m = fj.motion(a, s)
+    m = js_motion.motion(a, s)
     robot = a.exp.robot
     spec = fj.disturbance_parts_spec(a, s)
     valid(spec)
@@ -231,7 +234,7 @@ def test_finite_difference_accelerations_error_bound(motion_run):
     h = a.exp.dt
     t = np.arange(0.0, T + 0.2, h)
     q, qd, qdd = ref.sample_many(t)
-    fd = fj.accelerations(qd, h)
+    fd = js_motion.accelerations(qd, h)
     bound = 0.5 * h * 60 * np.abs(q1 - q0) / T**3
     assert np.all(np.abs(fd - qdd[:-1]) <= bound + 1e-12)
     assert np.max(np.abs(fd - qdd[:-1])) > 0.3 * np.max(bound)                 # the bound is not idle
@@ -251,7 +254,7 @@ def test_logged_accelerations_are_the_simulators(motion_run):
     logged q̇ is its q̈ exactly; then q⁺ = q + h q̇⁺ holds to rounding in the log."""
     a, s = motion_run
     res, h = s.result, a.exp.dt
-    qdd = fj.accelerations(res.qd, h)
+    qdd = js_motion.accelerations(res.qd, h)
     np.testing.assert_allclose(res.q[1:], res.q[:-1] + h * (res.qd[:-1] + h * qdd), rtol=0, atol=1e-12)
 
 
@@ -268,15 +271,15 @@ def test_gear_sweep_figure(lessons, motion_run):
     g = coupling.gear_sweep(a.exp.robot, k, r)
     np.testing.assert_allclose(np.asarray(spread["y"]) / 100, g.spread, rtol=1e-12)
     np.testing.assert_allclose(np.asarray(share["y"]) / 100, g.rotor_share, rtol=1e-12)
-    rng = model.j_eff_range(a.exp.robot, k)
+    rng = joint_step.j_eff_range(a.exp.robot, k)
     assert here["x"][0] == a.actuator.r
     assert here["y"][0] / 100 == pytest.approx((rng.worst - rng.min) / rng.mean, rel=1e-9)
-    assert here["y"][0] / 100 == pytest.approx(model.quantity("j_eff_spread", a, None), rel=1e-9)
+    assert here["y"][0] / 100 == pytest.approx(joint_step.quantity("j_eff_spread", a, None), rel=1e-9)
     assert here["y"][1] / 100 == pytest.approx(a.actuator.Jm / rng.mean, rel=1e-9)
     # independently: the range of another gear, sampled afresh, is the sweep's value there
     base = load_lessons()["effective-inertia"]
     for r_other in (0.05, 0.2):
-        other = model.j_eff_range(with_gear(a.exp.robot, k, r_other), k)
+        other = joint_step.j_eff_range(with_gear(a.exp.robot, k, r_other), k)
         i = int(np.argmin(np.abs(r - r_other)))
         g1 = coupling.gear_sweep(a.exp.robot, k, np.array([r_other]))
         assert g1.spread[0] == pytest.approx((other.worst - other.min) / other.mean, rel=1e-9)
@@ -285,21 +288,21 @@ def test_gear_sweep_figure(lessons, motion_run):
     # the lesson's claims: > 10 % even at 1/200, and the exercise's 20 % reachable on the slider grid
     assert coupling.gear_sweep(a.exp.robot, k, np.array([1 / 200])).spread[0] > 0.10
     le = lessons["effective-inertia"]
-    assert 0.19 <= model.quantity("j_eff_spread", analysis(le, r=0.0059), None) <= 0.2
-    assert model.quantity("j_eff_spread", analysis(le, r=0.0061), None) > 0.2
+    assert 0.19 <= joint_step.quantity("j_eff_spread", analysis(le, r=0.0059), None) <= 0.2
+    assert joint_step.quantity("j_eff_spread", analysis(le, r=0.0061), None) > 0.2
 
 
 def test_coupling_scales_with_the_move_duration(lessons, motion_run):
     """The coupling part peaks at ~1/T²; the exercise's 2.5 N·m is met near T = 1.64 s."""
     le = lessons["effective-inertia"]
     a1, s1 = motion_run
-    p1 = model.quantity("coupling_peak", a1, s1)
-    assert p1 == pytest.approx(float(np.max(np.abs(fj.motion(a1, s1).parts.coupling))), rel=1e-12)
+    p1 = joint_step.quantity("coupling_peak", a1, s1)
+    assert p1 == pytest.approx(float(np.max(np.abs(js_motion.motion(a1, s1).parts.coupling))), rel=1e-12)
     a15 = analysis(le, T_move=1.5)
-    p15 = model.quantity("coupling_peak", a15, model.simulate(a15))
+    p15 = joint_step.quantity("coupling_peak", a15, joint_step.simulate_analysis(a15))
     assert p1 / p15 == pytest.approx(1.5**2, rel=0.05)
     a165 = analysis(le, T_move=1.65)
-    assert model.quantity("coupling_peak", a165, model.simulate(a165)) <= 2.5 < p1
+    assert joint_step.quantity("coupling_peak", a165, joint_step.simulate_analysis(a165)) <= 2.5 < p1
 
 
 def test_views_are_registered():

@@ -12,10 +12,14 @@ import numpy as np
 import plotly.graph_objects as go
 import pytest
 
-import app.ui.views  # noqa: F401  (registers views_pd; import it first)
+import app.ui.views  # noqa: F401
 from app.analysis import linear
 from app.lessons import ACTIONS, HOLDABLE, LessonError, load_lesson, load_lessons
-from app.ui import figures, figures_pd, model, views_pd
+from app.experiments import joint_step
+from app.experiments.joint_step import analysis as js_analysis
+from app import figures
+from app.figures import pd as figures_pd
+from app.ui.views import pd as views_pd
 from app.ui.views import ViewContext
 
 REL = 1e-12          # a plotted formula value against the same formula computed here
@@ -27,7 +31,7 @@ def lessons():
 
 
 def analysis(lesson, **values):
-    return model.analyse(model.experiment(lesson, {**lesson.initial_values(), **values}))
+    return joint_step.analyse(joint_step.from_lesson(lesson, {**lesson.initial_values(), **values}))
 
 
 def trace(spec: dict, name: str) -> dict:
@@ -43,9 +47,9 @@ def assert_valid(spec: dict) -> None:
 # --- registry and lesson schema ------------------------------------------------------------
 def test_actions_and_views_are_implemented():
     assert set(ACTIONS) == set(views_pd.ACTION_RULES)
-    for name in views_pd.VIEWS_PD:
+    for name in views_pd.VIEWS:
         assert name in app.ui.views.VIEWS
-    assert set(views_pd.PLOTS_PD) <= set(app.ui.views.PLOTS)
+    assert set(views_pd.PLOTS) <= set(app.ui.views.PLOTS)
 
 
 def test_lessons_parse_hold_and_actions(lessons):
@@ -122,15 +126,15 @@ def test_structure_compare_simulates_both_and_they_agree_with_the_model(lessons)
     model says, within 1 percentage point (sampling, inductance); the tacho not at all."""
     le = lessons["pd-tacho"]
     a = analysis(le, Kp=40, Kd=0.84, v_max=1000)
-    s = model.simulate(a)
+    s = joint_step.simulate_analysis(a)
     s_other = views_pd.extra_simulation(a, controller="tacho")
     spec = figures_pd.structure_compare_spec(a, s, s_other)
     assert_valid(spec)
     for name in ("PD on the error · simulated", "velocity feedback · simulated"):
         assert len(trace(spec, name)["x"]) > 10
     pd, tacho = figures_pd.pd_and_tacho(a)
-    m_pd = model._predicted_metrics(pd, a.exp.step, np.linspace(0, 1, 2001))
-    m_t = model._predicted_metrics(tacho, a.exp.step, np.linspace(0, 1, 2001))
+    m_pd = js_analysis._predicted_metrics(pd, a.exp.step, np.linspace(0, 1, 2001))
+    m_t = js_analysis._predicted_metrics(tacho, a.exp.step, np.linspace(0, 1, 2001))
     assert m_pd.overshoot_pct > 2.0 and m_t.overshoot_pct < 1e-6     # the zero's overshoot
     assert abs(s.metrics["overshoot_pct"] - m_pd.overshoot_pct) < 1.0
     assert s_other.metrics["overshoot_pct"] < 0.1
@@ -277,7 +281,7 @@ def test_tune_button_sets_kd_for_zeta_one_through_the_session_path(lessons):
 def test_saturated_intervals_shade_exactly_the_clipped_samples(lessons):
     le = lessons["accuracy"]
     a = analysis(le, Kp=40, Kd=0.256, step=60, v_max=40)
-    s = model.simulate(a)
+    s = joint_step.simulate_analysis(a)
     spec = figures_pd.voltage_spec(a, s)
     assert_valid(spec)
     sat = s.result.saturated[:, a.exp.joint]
@@ -301,7 +305,7 @@ def test_filter_view_compares_with_the_unfiltered_run(lessons):
     """With noise, the derivative filter lowers the rms voltage (the unfiltered run is the same
     experiment with τ = 0: same seed, same noise)."""
     a = analysis(lessons["pd-tacho"], Kp=40, Kd=0.84, v_max=1000, noise=0.002, tau=0.005)
-    s = model.simulate(a)
+    s = joint_step.simulate_analysis(a)
     plain = views_pd.extra_simulation(a, tau=0.0)
     spec = figures_pd.voltage_spec(a, s, plain, "without filter (τ = 0)")
     assert_valid(spec)
@@ -316,7 +320,7 @@ def test_error_vs_gain_curves_are_the_course_formulas(lessons):
     K_p and the course's formulas, rel 1e-12."""
     le = lessons["accuracy"]
     a = analysis(le, Kd=0.05, rate=15)
-    d0r = figures_pd.ramp_load(a, a.exp.rate)
+    d0r = joint_step.ramp_load(a, a.exp.rate)
     spec = figures_pd.error_vs_gain_spec(a, (2, 100), d0r, [], [], (None, None))
     assert_valid(spec)
     act = a.actuator
@@ -328,7 +332,7 @@ def test_error_vs_gain_curves_are_the_course_formulas(lessons):
         assert math.isclose(e_pos, act.r * a.d0 / (kp * k), rel_tol=REL)
         assert math.isclose(e_vel, linear.eps_vel(loop, d0r, 15.0), rel_tol=REL)
         assert math.isclose(e_vel, ((0.05 * k + act.B_eff) * 15.0 + act.r * d0r) / (kp * k), rel_tol=REL)
-    assert math.isclose(model.quantity("eps_vel", a, None), linear.eps_vel(a.loop, d0r, 15.0), rel_tol=REL)
+    assert math.isclose(joint_step.quantity("eps_vel", a, None), linear.eps_vel(a.loop, d0r, 15.0), rel_tol=REL)
 
 
 @pytest.mark.parametrize("Kp", [5.0, 20.0, 80.0])
@@ -339,10 +343,10 @@ def test_simulated_errors_match_the_formulas(lessons, Kp):
     le = lessons["accuracy"]
     a0 = analysis(le, Kp=Kp)
     a = analysis(le, Kp=Kp, Kd=round(linear.kd_for_critical_damping(a0.actuator, a0.loop.J_eff, Kp).value, 3))
-    s = model.simulate(a)
+    s = joint_step.simulate_analysis(a)
     assert math.isclose(s.metrics["final_error"], a.eps_pos, rel_tol=5e-3)
     ramp = views_pd.extra_simulation(a, reference="ramp")
-    e_vel = figures_pd.eps_vel(a)
+    e_vel = joint_step.eps_vel(a)
     assert math.isclose(ramp.metrics["final_error"], e_vel, rel_tol=5e-3)
     spec = figures_pd.tracking_error_spec(a, ramp, e_vel, "ramp")
     assert_valid(spec)
@@ -364,7 +368,7 @@ def test_error_vs_gain_view_collects_points_of_the_runs(lessons):
     for kp in (5.0, 10.0, 20.0):
         a = analysis(le, Kp=kp)
         view.linear(a)
-        view.simulated(a, model.simulate(a))
+        view.simulated(a, joint_step.simulate_analysis(a))
     assert sorted(view.points_pos) == [5.0, 10.0, 20.0] and len(view.points_vel) == 3
     for kp, e in view.points_pos.items():
         loop = dataclasses.replace(a.loop, Kp=kp)
@@ -380,7 +384,7 @@ def test_tune_button_moves_the_slider_in_a_live_session():
     import socket
 
     from app.ui.server import LabServer
-    from app.ui.wsclient import LabClient
+    from app.headless.wsclient import LabClient
 
     with socket.socket() as sock:
         sock.bind(("127.0.0.1", 0))

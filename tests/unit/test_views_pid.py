@@ -11,18 +11,20 @@ import plotly.graph_objects as go
 import pytest
 import scipy.linalg
 
-from app import experiments
+from app.page import exercises, variants
 from app.control.pid_forms import PIDStandard
 from app.lessons import LessonError, load_lesson, load_lessons
 from app.params import ParamError
-from app.ui import figures, figures_pid, model
+from app.experiments import joint_step
+from app import figures
+from app.figures import pid as figures_pid
 
 LESSONS = load_lessons()
 
 
-def analysis(lesson_id: str, **values) -> model.Analysis:
+def analysis(lesson_id: str, **values) -> joint_step.Analysis:
     le = LESSONS[lesson_id]
-    return model.analyse(model.experiment(le, {**le.initial_values(), **values}))
+    return joint_step.analyse(joint_step.from_lesson(le, {**le.initial_values(), **values}))
 
 
 def valid(spec: dict) -> None:
@@ -79,7 +81,7 @@ def test_complex_zeros_have_no_series_form_and_the_page_says_why():
     spec = figures_pid.pid_forms_spec(a)
     valid(spec)
     assert any("no series form" in n["text"] for n in spec["layout"]["annotations"])
-    assert model.quantity("ti_td_ratio", a, None) == pytest.approx((5.0 / 300.0) / (0.1 / 5.0), rel=1e-12)
+    assert joint_step.quantity("ti_td_ratio", a, None) == pytest.approx((5.0 / 300.0) / (0.1 / 5.0), rel=1e-12)
 
 
 def test_no_integral_no_standard_form():
@@ -87,7 +89,7 @@ def test_no_integral_no_standard_form():
     f = figures_pid.pid_forms(a)
     assert f.standard is None and f.series is None
     valid(figures_pid.pid_forms_spec(a))
-    assert model.quantity("ti_td_ratio", a, None) is None
+    assert joint_step.quantity("ti_td_ratio", a, None) is None
 
 
 # --- symmetric optimum ----------------------------------------------------------------------------
@@ -109,7 +111,7 @@ def test_symmetric_optimum_phase_margin(factor):
     assert so.pm_deg == pytest.approx(expected, rel=1e-12)
     assert a.bode.pm == pytest.approx(expected, rel=1e-6)
     assert a.bode.wcp == pytest.approx(1 / (factor * so.T1), rel=1e-6)
-    assert model.quantity("phase_margin", a, None) == pytest.approx(expected, rel=1e-6)
+    assert joint_step.quantity("phase_margin", a, None) == pytest.approx(expected, rel=1e-6)
 
 
 def test_symmetric_optimum_meets_the_lesson_exercise():
@@ -118,19 +120,19 @@ def test_symmetric_optimum_meets_the_lesson_exercise():
     ex = next(e for e in le.exercises if e.check.quantity == "phase_margin")
     kp_step, ki_step = le.slider("Kp").step, le.slider("Ki").step
     Kp, Ki = round(so.parallel.Kp / kp_step) * kp_step, round(so.parallel.Ki / ki_step) * ki_step
-    assert ex.check.passes(model.quantity("phase_margin", analysis("pid", Kp=Kp, Ki=Ki, Kd=0.0), None))
+    assert ex.check.passes(joint_step.quantity("phase_margin", analysis("pid", Kp=Kp, Ki=Ki, Kd=0.0), None))
 
 
 # --- anti-windup ------------------------------------------------------------------------------------
 def test_antiwindup_runs_are_the_experiments_own():
     so = figures_pid.symmetric_optimum_of(analysis("pid"), 2.0)
     a = analysis("pid", Kp=so.parallel.Kp, Ki=so.parallel.Ki, Kd=0.0, step=30.0)
-    runs = {kind: figures_pid.simulate_resolved(a, replace(a.exp, antiwindup=kind), a.loops)   # as the view
-            for kind in experiments.ANTIWINDUP}
+    runs = {kind: variants.simulation_of(a, replace(a.exp, antiwindup=kind), tuple(a.loops))   # as the view
+            for kind in joint_step.ANTIWINDUP}
     spec = figures_pid.antiwindup_spec(a, runs)
     valid(spec)
     for kind in ("clamp", "backcalc"):                         # independent path: run_joint_step
-        direct = experiments.run_joint_step(replace(a.exp, antiwindup=kind)).metrics
+        direct = joint_step.run_joint_step(replace(a.exp, antiwindup=kind)).metrics
         assert runs[kind].metrics["overshoot_pct"] == pytest.approx(direct["overshoot_pct"], rel=1e-9)
         name = next(t["name"] for t in spec["data"] if t.get("legendgroup") == kind)
         assert f"overshoot {direct['overshoot_pct']:.1f} %" in name
@@ -143,9 +145,9 @@ def test_antiwindup_runs_are_the_experiments_own():
 def test_choice_reaches_the_experiment_and_is_validated(tmp_path):
     le = LESSONS["pid"]
     assert le.initial_values()["antiwindup"] == "none"
-    assert model.experiment(le, {**le.initial_values(), "antiwindup": "clamp"}).antiwindup == "clamp"
+    assert joint_step.from_lesson(le, {**le.initial_values(), "antiwindup": "clamp"}).antiwindup == "clamp"
     with pytest.raises(ParamError):
-        model.experiment(le, {**le.initial_values(), "antiwindup": "magic"})
+        joint_step.from_lesson(le, {**le.initial_values(), "antiwindup": "magic"})
     text = le.source.read_text(encoding="utf-8").replace("options: [none, clamp, backcalc]",
                                                          "options: [none, clamp, wishful]")
     path = tmp_path / "pid.md"
@@ -157,7 +159,7 @@ def test_choice_reaches_the_experiment_and_is_validated(tmp_path):
 
 
 # --- state-space designs -------------------------------------------------------------------------------
-def hand_model(a: model.Analysis):
+def hand_model(a: joint_step.Analysis):
     act, J = a.actuator, a.loop.J_eff
     A = np.array([[0.0, 1.0], [0.0, -act.B_eff / J]])
     B = np.array([[0.0], [act.Km / (act.R * J)]])
@@ -191,7 +193,7 @@ def test_pole_map_is_eig_of_the_designed_loops(values):
     np.testing.assert_allclose(obs, sorted_c(asked), rtol=1e-6)
     T = a.exp.period                                           # the same by an independent ZOH
     Ad = scipy.linalg.expm(A * T)
-    ctrl = experiments.make_joint_controller(*experiments.resolve(ds["observer"].exp))
+    ctrl = joint_step.make_joint_controller(*joint_step.resolve(ds["observer"].exp))
     np.testing.assert_allclose(ctrl.Ad[0], Ad, rtol=1e-9, atol=1e-12)
     z = np.linalg.eigvals(Ad - np.outer(ctrl.L[0], [1.0, 0.0]))
     np.testing.assert_allclose(sorted_c(np.exp(obs * T)), sorted_c(z), rtol=1e-9)
@@ -206,24 +208,24 @@ def test_lqr_lesson_zeta_is_the_lqr_design():
     a = analysis("state-space", Q_theta=5000.0)
     p = figures_pid.designs(a)["lqr"].poles
     z = -p.real / np.abs(p)
-    assert model.quantity("zeta", a, None) == pytest.approx(float(z[0]), rel=1e-9)
+    assert joint_step.quantity("zeta", a, None) == pytest.approx(float(z[0]), rel=1e-9)
     assert z[0] > 1 / math.sqrt(2)                              # the LQR's damping floor with Q_ω = 0
 
 
 def test_state_space_comparison_runs_each_design():
     a = analysis("state-space")
-    s = model.simulate(a)
+    s = joint_step.simulate_analysis(a)
     ds = figures_pid.designs(a)
-    runs = {k: s if k == a.exp.controller else figures_pid.simulate_resolved(a, d.exp, d.loops) for k, d in ds.items()}
+    runs = {k: s if k == a.exp.controller else variants.simulation_of(a, d.exp, tuple(d.loops)) for k, d in ds.items()}
     spec = figures_pid.state_space_spec(a, ds, runs)
     valid(spec)
     for kind, r in runs.items():
         assert r.metrics["stable"]
-        direct = experiments.run_joint_step(ds[kind].exp).metrics
+        direct = joint_step.run_joint_step(ds[kind].exp).metrics
         assert r.metrics["final_error"] == pytest.approx(direct["final_error"], rel=1e-9, abs=1e-12)
         assert r.metrics["overshoot_pct"] == pytest.approx(direct["overshoot_pct"], rel=1e-9, abs=1e-12)
         # the designs reuse resolved loops: they are the ones a fresh resolve gives
-        assert experiments.resolve(replace(a.exp, controller=kind))[1] == list(ds[kind].loops)
+        assert joint_step.resolve(replace(a.exp, controller=kind))[1] == list(ds[kind].loops)
 
 
 def test_same_numbers_gap_is_what_the_figure_says():
@@ -252,7 +254,7 @@ def test_the_lesson_exercises_can_be_met(lesson_id, i, values):
     le = LESSONS[lesson_id]
     ex = le.exercises[i]
     v = {**le.initial_values(), **dict(ex.given), **values}
-    a = model.analyse(model.experiment(le, v))
-    s = model.simulate(a) if ex.check.quantity in ("overshoot_pct", "abs_final_error") else None
-    assert not model.given_unmet(le, ex.given, v)
-    assert ex.check.passes(model.quantity(ex.check.quantity, a, s))
+    a = joint_step.analyse(joint_step.from_lesson(le, v))
+    s = joint_step.simulate_analysis(a) if ex.check.quantity in ("overshoot_pct", "abs_final_error") else None
+    assert not exercises.given_unmet(le, ex.given, v)
+    assert ex.check.passes(joint_step.quantity(ex.check.quantity, a, s))

@@ -15,8 +15,8 @@ import functools
 import re
 from dataclasses import dataclass
 
-from app.ui.figures import BLUE, GREEN, GREY, ORANGE, RED, _spec
-from app.ui.model import Analysis
+from app.figures.common import BLUE, GREEN, GREY, ORANGE, RED, _spec
+from app.experiments.joint_step import Analysis
 
 INK, PURPLE = "#343a40", "#7048e8"
 KP, KD, KI, KM = "K<sub>p</sub>", "K<sub>d</sub>", "K<sub>i</sub>", "K<sub>m</sub>"
@@ -42,7 +42,7 @@ STATE_LAWS = ("state_feedback", "lqr", "observer")
 
 @dataclass(frozen=True)
 class Structure:
-    """What the diagram depends on: the controller law (an experiments.CONTROLLERS name) and the
+    """What the diagram depends on: the controller law (an joint_step.CONTROLLERS name) and the
     optional parts drawn with it."""
 
     controller: str

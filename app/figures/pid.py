@@ -1,5 +1,5 @@
 """Figures and tables of the PID and state-space views (course I.2.3–I.2.4): pure functions of
-the page's data, plain plotly dicts as in app.ui.figures, and the computations behind them
+the page's data, plain plotly dicts as in app.figures, and the computations behind them
 (kept here, apart from viser, so that the tests check the very numbers that are drawn).
 """
 from __future__ import annotations
@@ -9,12 +9,12 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from app import experiments
+from app.experiments import joint_step
 from app.analysis import linear
 from app.control.pid_forms import PIDParallel, PIDSeries, PIDStandard, symmetric_optimum
-from app.ui.figures import (BLUE, GREEN, ORANGE, RED, _axis, _bounded, _complex, _note, _spec, _thin, fmt,
-                             reference_trace)
-from app.ui.model import Analysis, Simulation
+from app.figures.common import (BLUE, GREEN, ORANGE, RED, _axis, _bounded, _complex, _note, _spec, _thin, fmt,
+                                reference_trace)
+from app.experiments.joint_step import Analysis, Simulation
 
 
 
@@ -241,7 +241,7 @@ class Design:
     K = [K₁, K₂], eig(A − B K) and, for the observer, its poles mapped back to s = ln(z)/T."""
 
     kind: str
-    exp: experiments.JointStep          # resolved
+    exp: joint_step.JointStep          # resolved
     loops: tuple                        # every joint's linear.JointLoop under this design
     K: np.ndarray
     poles: np.ndarray
@@ -253,32 +253,24 @@ def designs(a: Analysis) -> dict[str, Design]:
     lesson's own design is the analysis's; placement and observer share their gains K."""
     out = {}
     resolved: dict[str, tuple] = {a.exp.controller: (a.exp, list(a.loops))}
-    for kind in experiments.STATE_SPACE:
+    for kind in joint_step.STATE_SPACE:
         twin = {"state_feedback": "observer", "observer": "state_feedback"}.get(kind)
         if kind in resolved:
             exp, loops = resolved[kind]
         elif twin in resolved:
             exp, loops = replace(resolved[twin][0], controller=kind), resolved[twin][1]
         else:
-            exp, loops = experiments.resolve(replace(a.exp, controller=kind))
+            exp, loops = joint_step.resolve(replace(a.exp, controller=kind))
         resolved[kind] = (exp, loops)
         k = exp.joint
         K = np.array([loops[k].Kp, loops[k].Kd])
         obs = None
         if kind == "observer":
-            ctrl = experiments.make_joint_controller(exp, loops)
+            ctrl = joint_step.make_joint_controller(exp, loops)
             z = np.linalg.eigvals(ctrl.Ad[k] - np.outer(ctrl.L[k], ctrl.Cd[k]))
             obs = np.sort_complex(np.log(z.astype(complex)) / exp.period)
         out[kind] = Design(kind, exp, tuple(loops), K, linear.closed_loop_poles(loops[k]), obs)
     return out
-
-
-def simulate_resolved(a: Analysis, exp: experiments.JointStep, loops) -> Simulation:
-    """The simulated robot for an already resolved experiment and its loops (no second
-    resolve), drawn like the page's own simulation: the job the views name (app.ui.variants)."""
-    from app.ui import variants
-
-    return variants.simulation_of(a, exp, tuple(loops))
 
 
 def _zw(p: np.ndarray) -> str:

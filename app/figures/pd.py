@@ -18,11 +18,13 @@ import math
 
 import numpy as np
 
+from app.analysis.step import step_response
 from app.analysis import linear
-from app.ui import model
-from app.ui.figures import (BLUE, GREEN, GREY, ORANGE, RED, _axis, _bounded, _note, _spec, _thin, fmt,
-                            reference_trace, root_locus_spec)
-from app.ui.model import Analysis, Simulation
+from app.experiments import joint_step
+from app.figures.common import (BLUE, GREEN, GREY, ORANGE, RED, _axis, _bounded, _note, _spec, _thin, fmt,
+                                reference_trace)
+from app.figures.locus import root_locus_spec
+from app.experiments.joint_step import Analysis, Simulation
 
 # the other structure with the same gains: derivative on the error ↔ on the measurement
 COUNTERPART = {"tacho": "pd", "pd": "tacho", "pid": "pid_error", "pid_error": "pid"}
@@ -48,7 +50,7 @@ def counterpart_loop(loop: linear.JointLoop, tau: float) -> linear.JointLoop:
 
 
 def prediction(a: Analysis, loop: linear.JointLoop) -> np.ndarray:
-    """θ(t) − θ*(0⁻) of `loop` on the analysis' times, as model.analyse predicts its own loop:
+    """θ(t) − θ*(0⁻) of `loop` on the analysis' times, as joint_step.analyse predicts its own loop:
     step·y_F(t) − ε_pos (ε_pos does not depend on where the derivative acts). The analysed
     loop's own is a.theta; the other is computed once per setting (linear() and simulated()
     both draw it)."""
@@ -62,7 +64,7 @@ def prediction(a: Analysis, loop: linear.JointLoop) -> np.ndarray:
 def _prediction(loop: linear.JointLoop, step: float, d0: float, t_end: float, n: int) -> np.ndarray:
     t = np.linspace(0.0, t_end, n)
     eps = linear.eps_pos(loop, d0) or 0.0
-    y = step * model.step_response(linear.closed_loop_reference(loop), t) - eps
+    y = step * step_response(linear.closed_loop_reference(loop), t) - eps
     y.setflags(write=False)
     return y
 
@@ -334,14 +336,6 @@ def eps_vel_formula(actuator, Kp: np.ndarray, Kd: float, rate: float, d0: float)
     return ((Kd * k + actuator.B_eff) * rate + actuator.r * d0) / (np.asarray(Kp, float) * k)
 
 
-def ramp_load(a: Analysis, rate: float) -> float:
-    """d_0 of the ramp: the load where the ramp ends (gravity + d_ext), as experiments does."""
-    exp = a.exp
-    q1 = a.q0.copy()
-    q1[exp.joint] += a.actuator.r * rate * exp.duration
-    return float(exp.robot.gravity(q1)[exp.joint]) + exp.d_ext
-
-
 def gain_grid(lo: float, hi: float, n: int = 120) -> np.ndarray:
     return np.geomspace(max(lo, 1e-6), max(hi, 2 * max(lo, 1e-6)), n)
 
@@ -416,9 +410,3 @@ def tracking_error_spec(a: Analysis, s: Simulation | None, eps_formula: float | 
               "yaxis": _axis("ε = θ* − θ [rad, motor side]"), "annotations": notes,
               "margin": {"l": 66, "r": 16, "t": 70, "b": 46}}
     return _spec(data, layout)
-
-
-def eps_vel(a: Analysis) -> float | None:
-    """linear.eps_vel of the lesson's loop on the ramp θ̇₁ = rate, d_0 where the ramp ends."""
-    d0 = 0.0 if a.exp.gravity_ff else ramp_load(a, a.exp.rate)
-    return linear.eps_vel(a.loop, d0, a.exp.rate)

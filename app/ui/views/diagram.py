@@ -1,14 +1,14 @@
 """The block diagram of the lesson's loop (view "block_diagram"), drawn from its experiment by
 app/ui/figures_diagram.py. It depends on the loop's structure alone, so it is sent once and again
 only when the structure changes (e.g. the anti-windup choice), never when a gain moves.
-Registered in app/ui/views.py (VIEWS, PLOTS)."""
+Named in app/ui/views/__init__.py (VIEWS, PLOTS)."""
 from __future__ import annotations
 
 from typing import Callable
 
-from app.ui import figures_diagram as fd
-from app.ui.model import Analysis
-from app.ui.views import PlotView, View, ViewContext
+from app.figures import diagram as fd
+from app.experiments.joint_step import Analysis
+from app.ui.views.base import PlotView, View, ViewContext
 
 
 class BlockDiagramView(PlotView):

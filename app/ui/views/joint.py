@@ -1,13 +1,13 @@
 """Views of the actuated joint (course I.1): the motor models, their validity, J_eff along a
 motion, the parts of d_k and the gear-ratio sweep. Generic: they draw whatever joint, robot and
-motor the lesson's experiment has. Registered in app/ui/views.py (VIEWS, PLOTS)."""
+motor the lesson's experiment has. Named in app/ui/views/__init__.py (VIEWS, PLOTS)."""
 from __future__ import annotations
 
 from typing import Callable
 
-from app.ui import figures_joint as fj
-from app.ui.model import Analysis, Simulation
-from app.ui.views import PlotView, View, ViewContext
+from app.figures import joint as fj
+from app.experiments.joint_step import Analysis, Simulation
+from app.ui.views.base import PlotView, View, ViewContext
 
 
 class _LinearPlot(PlotView):

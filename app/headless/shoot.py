@@ -12,14 +12,15 @@ import time
 from pathlib import Path
 
 from app.params import ParamError, ParamSpec, parse_assignments
-from app.ui import browser as B
+from app.headless import browser as B
 
 
 def _specs(lesson) -> dict[str, ParamSpec]:
     """The lesson's sliders as ranged parameters, in SI (as `armlab run --set`)."""
-    from app.experiments import JOINT_STEP_PARAMS
+    from app.experiments.registry import get
 
-    return {s.name: ParamSpec(s.name, s.min, s.max, JOINT_STEP_PARAMS[s.name].unit, s.symbol) for s in lesson.sliders}
+    params = get(lesson.scenario.experiment).params
+    return {s.name: ParamSpec(s.name, s.min, s.max, params[s.name].unit, s.symbol) for s in lesson.sliders}
 
 
 def plan(lessons: dict, lesson_id: str | None, all_lessons: bool, sets: list[str]) -> list[tuple[str, dict[str, float]]]:

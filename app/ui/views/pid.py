@@ -15,13 +15,16 @@ from __future__ import annotations
 import functools
 from dataclasses import replace
 
-from app.experiments import ANTIWINDUP, STATE_SPACE
+from app.experiments.joint_step import ANTIWINDUP, STATE_SPACE
+from app.page import variants
+from app.figures import pid as figures_pid
+from app.experiments.joint_step import Analysis, Simulation
+from app.ui.views.base import PlotView, View, ViewContext
 
 
 def _needs(controllers: tuple[str, ...], view: str):
-    """A view factory that refuses a lesson without the controller it needs. The class is looked
-    up when called: VIEWS exists before app.ui.views is imported, so that either module may be
-    imported first (app.ui.views imports this one at its end)."""
+    """A view factory that refuses a lesson without the controller it needs (the class, defined
+    below, is looked up by name when called)."""
     def make(ctx):
         if ctx.lesson.scenario.controller not in controllers:
             raise ValueError(f"view {view} needs a controller among {', '.join(controllers)}, "
@@ -40,9 +43,6 @@ VIEWS = {
 }
 PLOTS = ("pid_forms", "antiwindup_compare", "state_space_compare", "pole_map")
 
-from app.ui import figures_pid, variants  # noqa: E402
-from app.ui.model import Analysis, Simulation  # noqa: E402
-from app.ui.views import PlotView, View, ViewContext  # noqa: E402
 
 
 class PidFormsView(PlotView):

@@ -24,24 +24,21 @@ from concurrent import futures
 from concurrent.futures.process import BrokenProcessPool
 from typing import Callable, Sequence
 
-from app import experiments
-from app.experiments import JointStep
+from app.experiments.registry import type_of
 
+Request = object          # an experiment's request (e.g. app.experiments.joint_step.JointStep)
 Loops = tuple | None
-Job = tuple[JointStep, Loops]
-Result = tuple            # (SimResult, q just before the step, metrics dict)
+Job = tuple[Request, Loops]
+Result = tuple            # what the experiment type's run_job returns (joint-step: result, q before the step, metrics)
 
 
-def run(exp: JointStep, loops: Loops = None) -> Result:
-    """Simulate one job here: (result, q before the step, metrics). A plain function of
-    picklable arguments (app.ui.simpool runs it in worker processes)."""
-    if loops is None:
-        exp, loops = experiments.resolve(exp)
-    res, q_before = experiments.simulate(exp, list(loops))
-    return res, q_before, experiments.metrics(exp, res, q_before)
+def run(exp: Request, loops: Loops = None) -> Result:
+    """Simulate one job here, through its experiment type's run_job. A plain function of
+    picklable arguments (app.page.pool runs it in worker processes)."""
+    return type_of(exp).run_job(exp, loops)
 
 
-def key(exp: JointStep, loops: Loops = None) -> tuple:
+def key(exp: Request, loops: Loops = None) -> tuple:
     """A hashable identity of a job: the robot's file and motors, every field, the loops."""
     fields = tuple((f.name, getattr(exp, f.name)) for f in dataclasses.fields(exp) if f.name != "robot")
     return str(exp.robot.source), exp.robot.actuators, fields, loops
@@ -81,7 +78,7 @@ RESULTS = _Results()
 _current = threading.local()          # the batch whose results this thread's views are drawing
 
 
-def result_of(exp: JointStep, loops: Loops = None) -> Result:
+def result_of(exp: Request, loops: Loops = None) -> Result:
     """The job's result: from the batch being drawn, a recent one, else simulated here (kept)."""
     k = key(exp, loops)
     batch = getattr(_current, "batch", None)
@@ -94,11 +91,9 @@ def result_of(exp: JointStep, loops: Loops = None) -> Result:
     return r
 
 
-def simulation_of(a, exp: JointStep, loops: Loops = None):
-    """The job's run drawn like the page's own (model.simulation, over the analysis a)."""
-    from app.ui import model
-
-    return model.simulation(a, *result_of(exp, loops))
+def simulation_of(a, exp: Request, loops: Loops = None):
+    """The job's run drawn like the page's own (its type's simulation, over the analysis a)."""
+    return type_of(exp).simulation(a, *result_of(exp, loops))
 
 
 def variant(a, **changes) -> Job:
@@ -138,7 +133,7 @@ class Batch:
             if f is not None:
                 f.cancel()
 
-    def result(self, exp: JointStep, loops: Loops = None) -> Result:
+    def result(self, exp: Request, loops: Loops = None) -> Result:
         """A collected job's result."""
         return self.results[key(exp, loops)]
 

@@ -3,7 +3,7 @@
 Python runs one thread at a time: in one process, every student's simulation would queue behind
 the page work of all the others (and behind its own linear analysis). A small pool of worker
 processes runs the simulations on the other cores while the page's process analyses and draws;
-a session submits its simulations first (app.ui.variants.Batch), draws the linear views
+a session submits its simulations first (app.page.variants.Batch), draws the linear views
 meanwhile, runs itself those no worker has started, then collects the rest.
 
 A job is (experiment, loops), pickled: a robot travels as its file and motors, and each worker
@@ -23,7 +23,7 @@ log = logging.getLogger("armlab.ui")
 
 
 def _init(parent: int) -> None:
-    import app.ui.variants  # noqa: F401  (the imports, before the first job)
+    import app.page.variants  # noqa: F401  (the imports, before the first job)
 
     threading.Thread(target=_watch_parent, args=(parent,), name="armlab-watch-parent", daemon=True).start()
 
@@ -38,7 +38,7 @@ def _watch_parent(parent: int, every_s: float = 0.5) -> None:
 
 
 def _run(exp, loops):
-    from app.ui import variants
+    from app.page import variants
 
     return variants.run(exp, loops)
 
@@ -67,7 +67,7 @@ class SimPool:
                                    initializer=_init, initargs=(os.getpid(),))
 
     def submit(self, exp, loops=None) -> Future:
-        """Simulate the job (app.ui.variants.run) in a worker."""
+        """Simulate the job (app.page.variants.run) in a worker."""
         with self._lock:
             try:
                 return self._pool.submit(_run, exp, loops)

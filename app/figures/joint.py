@@ -18,11 +18,12 @@ from app.analysis import coupling, linear
 from app.analysis.joint_loop import REDUCTION_LIMIT, reduction_check
 from app.analysis.motor_models import MotorComparison
 from app.physics.motor import Actuator
-from app.ui.figures import BLUE, GREEN, GREY, ORANGE, RED, _axis, _note, _spec, _thin, _complex, fmt
-from app.ui.model import Analysis, Simulation, step_response
+from app.figures.common import BLUE, GREEN, GREY, ORANGE, RED, _axis, _note, _spec, _thin, _complex, fmt
+from app.analysis.step import step_response
+from app.experiments.joint_step import Analysis, Simulation
+from app.experiments.joint_step.motion import motion
 
 PURPLE = "#7048e8"
-MOTION_POINTS = 90           # samples of a logged motion at which J_eff and d_k are evaluated
 SWEEP_POINTS = 200           # gear ratios of the sweep, 1/200 … 1
 J_UNIT, J_SCALE = "10⁻⁴ kg·m²", 1e-4
 
@@ -190,51 +191,6 @@ def motor_readout(an: Analysis) -> str:
     return "\n".join(lines)
 
 
-# --- a motion of the whole arm: J_eff(q(t)) and the parts of d_k -----------------------------
-@dataclass(frozen=True, eq=False)
-class Motion:
-    """The logged motion at MOTION_POINTS samples: link side q, q̇ and q̈ (forward differences of
-    the logged q̇, which are exactly the accelerations the simulator's symplectic Euler step
-    applied), J_eff(q(t)) of the joint and the parts of its d_k (N·m)."""
-
-    t: np.ndarray
-    q: np.ndarray
-    qd: np.ndarray
-    qdd: np.ndarray
-    j_eff: np.ndarray
-    parts: coupling.DisturbanceParts
-    own: np.ndarray              # d_kk(q) q̈_k: the joint's own inertia, the part kept in J_eff
-
-
-def accelerations(qd: np.ndarray, h: float) -> np.ndarray:
-    """Forward differences (q̇[i+1] − q̇[i])/h, one row fewer than qd. Against a smooth q̇(t) the
-    error is at most (h/2)·max|q⃛| (Taylor); for the simulator's log it is its own q̈."""
-    return np.diff(qd, axis=0) / h
-
-
-_MOTIONS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
-def motion(an: Analysis, s: Simulation) -> Motion | None:
-    """The motion of s (None when too short); computed once per simulation (views share it)."""
-    if s in _MOTIONS:
-        return _MOTIONS[s]
-    res = s.result
-    out = None
-    if len(res.t) >= 3:
-        h = float(res.t[1] - res.t[0])
-        idx = np.unique(np.linspace(0, len(res.t) - 2, min(MOTION_POINTS, len(res.t) - 1)).round().astype(int))
-        q, qd = res.q[idx], res.qd[idx]
-        qdd = accelerations(res.qd, h)[idx]
-        robot, k = an.exp.robot, an.exp.joint
-        act = robot.actuators[k]
-        j_eff = coupling.j_eff_along(robot, k, q)
-        out = Motion(res.t[idx], q, qd, qdd, j_eff, coupling.disturbance_parts(robot, k, q, qd, qdd),
-                     (j_eff - act.Jm) / act.r**2 * qdd[:, k])
-    _MOTIONS[s] = out
-    return out
-
-
 def _unstable_note(s: Simulation) -> list[dict]:
     if s.result.stable:
         return []
@@ -243,7 +199,7 @@ def _unstable_note(s: Simulation) -> list[dict]:
 
 def j_eff_motion_spec(an: Analysis, s: Simulation) -> dict:
     """J_eff(q(t)) = J_m + r² d_kk(q(t)) of the joint along the simulated motion, with the mean,
-    worst case and least value over the joint ranges (model.j_eff_range); below, the joints."""
+    worst case and least value over the joint ranges (joint_step.j_eff_range); below, the joints."""
     k = an.exp.joint
     m = motion(an, s)
     rng = an.j_eff
@@ -359,23 +315,6 @@ def gear_sweep_spec(an: Analysis) -> dict:
         "shapes": shapes, "annotations": notes, "margin": {"l": 62, "r": 16, "t": 70, "b": 46},
     }
     return _spec(data, layout)
-
-
-# --- exercise quantities (app.lessons.QUANTITIES; model.QUANTITY_GETTERS looks them up here) --
-def _coupling_peak(an: Analysis, s: Simulation | None) -> float | None:
-    if s is None or not s.result.stable:
-        return None
-    m = motion(an, s)
-    return None if m is None else float(np.max(np.abs(m.parts.coupling)))
-
-
-QUANTITIES = {
-    "reduction_ratio": lambda an, s: an.actuator.reduction_ratio(an.exp.J_eff),
-    "pole_ratio": lambda an, s: reduction_check(an.actuator, an.exp.J_eff).pole_ratio,
-    "B_eff": lambda an, s: an.actuator.B_eff,
-    "j_eff_spread": lambda an, s: (an.j_eff.worst - an.j_eff.min) / an.j_eff.mean,
-    "coupling_peak": _coupling_peak,
-}
 
 
 # --- block diagram of the motor (course I.1), with the values of the lesson's joint ----------

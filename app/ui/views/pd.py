@@ -1,4 +1,4 @@
-"""Views of the PD law and of accuracy (course I.2.2), generic like app/ui/views.py:
+"""Views of the PD law and of accuracy (course I.2.2), generic like app/ui/views/core.py:
 
     structure_compare  the lesson's loop and the same gains with the derivative moved
                        (error PD ↔ velocity feedback), simulated and predicted
@@ -11,7 +11,7 @@
     ramp_error         ε(t) on the ramp θ* = θ̇₁ t (param rate) with the course's ε_vel
 
 Extra simulations (the other structure, the run without the filter, the ramp) are named in
-variants() and simulated with the page's own run (app.ui.variants; the ramp is simulated once
+variants() and simulated with the page's own run (app.page.variants; the ramp is simulated once
 for error_vs_gain and ramp_error).
 """
 from __future__ import annotations
@@ -19,11 +19,12 @@ from __future__ import annotations
 import math
 
 from app.analysis import linear
-from app.ui import figures_pd
-from app.ui.figures_pd import ERROR_STRUCTURES
-from app.ui import variants
-from app.ui.model import Analysis, Simulation, values_of
-from app.ui.views import PlotView, View, ViewContext
+from app.figures import pd as figures_pd
+from app.figures.pd import ERROR_STRUCTURES
+from app.page import variants
+from app.experiments import joint_step
+from app.experiments.joint_step import Analysis, Simulation, values_of
+from app.ui.views.base import PlotView, View, ViewContext
 
 
 # --- extra simulations ---------------------------------------------------------------------
@@ -179,7 +180,7 @@ class ErrorVsGainView(PlotView):
     def _spec(self, a: Analysis, current=(None, None)) -> dict:
         kp = a.loop.Kp
         rng = self._range or (0.1 * kp, 10 * kp)
-        d0r = figures_pd.ramp_load(a, a.exp.rate) if self.ramp else None
+        d0r = joint_step.ramp_load(a, a.exp.rate) if self.ramp else None
         return figures_pd.error_vs_gain_spec(a, rng, d0r, sorted(self.points_pos.items()),
                                              sorted(self.points_vel.items()), current)
 
@@ -223,12 +224,12 @@ class RampErrorView(PlotView):
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         ramp = extra_simulation(a, reference="ramp")
-        eps = figures_pd.eps_vel(a)
+        eps = joint_step.eps_vel(a)
         self.show(figures_pd.tracking_error_spec(
             a, ramp, eps, f"Tracking error on the ramp θ* = θ̇₁ t, θ̇₁ = {a.exp.rate:g} rad/s (motor side)"))
 
 
-VIEWS_PD = {
+VIEWS = {
     "structure_compare": StructureCompareView,
     "pole_zero": PoleZeroView,
     "voltage": VoltageView,
@@ -238,4 +239,4 @@ VIEWS_PD = {
     "error_vs_gain": ErrorVsGainView,
     "ramp_error": RampErrorView,
 }
-PLOTS_PD = ("structure_compare", "pole_zero", "voltage", "voltage_filter", "error_vs_gain", "ramp_error")
+PLOTS = ("structure_compare", "pole_zero", "voltage", "voltage_filter", "error_vs_gain", "ramp_error")

@@ -1,0 +1,70 @@
+"""The quantities of a joint-step that an exercise can check (and a grader read): name →
+Quantity(label, unit, kind, get). kind "linear": from the linear model, known at once; "sim":
+from the simulated nonlinear robot (None until it is ready, or where it is not defined)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from app.analysis.joint_loop import reduction_check
+from app.experiments.base import Quantity
+from app.experiments.joint_step.analysis import eps_vel
+from app.experiments.joint_step.motion import motion
+
+
+def _finite(x) -> float | None:
+    return float(x) if x is not None and math.isfinite(x) else None
+
+
+def _sim(key: str, f=lambda x: x):
+    return lambda a, s: None if s is None or s.metrics.get(key) is None else _finite(f(s.metrics[key]))
+
+
+def _coupling_peak(a, s) -> float | None:
+    if s is None or not s.result.stable:
+        return None
+    m = motion(a, s)
+    return None if m is None else float(np.max(np.abs(m.parts.coupling)))
+
+
+def _ti_td(a) -> float | None:
+    lp = a.loop
+    return lp.Kp**2 / (lp.Ki * lp.Kd) if lp.Ki > 0 and lp.Kd > 0 and lp.Kp > 0 else None
+
+
+QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
+    Quantity("zeta", "ζ of the closed loop (linear model)", "", "linear",
+             lambda a, s: a.zeta_wn[0] if a.zeta_wn else None),
+    Quantity("wn", "ω_n of the closed loop (linear model)", "rad/s", "linear",
+             lambda a, s: a.zeta_wn[1] if a.zeta_wn else None),
+    Quantity("eps_pos", "ε_pos predicted by the linear model", "rad", "linear", lambda a, s: a.eps_pos),
+    Quantity("overshoot_pct_pred", "overshoot of the linear model", "%", "linear",
+             lambda a, s: _finite(a.metrics.overshoot_pct) if a.stable else None),
+    Quantity("settling_time_pred", "2 % settling time of the linear model", "s", "linear",
+             lambda a, s: _finite(a.metrics.settling_time) if a.stable else None),
+    Quantity("phase_margin", "phase margin of the open loop", "deg", "linear",
+             lambda a, s: _finite(a.bode.pm) if a.bode else None),
+    Quantity("overshoot_pct", "overshoot of the simulated robot", "%", "sim", _sim("overshoot_pct")),
+    Quantity("settling_time", "2 % settling time of the simulated robot", "s", "sim", _sim("settling_time")),
+    Quantity("final_error", "final error θ* − θ of the simulated robot", "rad", "sim", _sim("final_error")),
+    Quantity("abs_final_error", "|θ* − θ| at the end of the simulation", "rad", "sim", _sim("final_error", abs)),
+    Quantity("peak_voltage", "largest armature voltage |v| of the simulation", "V", "sim", _sim("peak_voltage")),
+    Quantity("eps_vel", "ε_vel of the course formula on the ramp θ̇₁ = rate (linear model)", "rad", "linear",
+             lambda a, s: eps_vel(a)),
+    Quantity("reduction_ratio", "(L/R)/(J_eff/B_m), the notes' test of the reduced motor model", "", "linear",
+             lambda a, s: a.actuator.reduction_ratio(a.exp.J_eff)),
+    Quantity("pole_ratio", "|mechanical pole| / |electrical pole| of the motor with its load", "", "linear",
+             lambda a, s: reduction_check(a.actuator, a.exp.J_eff).pole_ratio),
+    Quantity("B_eff", "B_eff = B_m + K_b K_m / R", "N·m·s/rad", "linear", lambda a, s: a.actuator.B_eff),
+    Quantity("j_eff_spread", "spread of J_eff(q), (max − min)/mean, over the joint ranges", "", "linear",
+             lambda a, s: (a.j_eff.worst - a.j_eff.min) / a.j_eff.mean),
+    Quantity("coupling_peak", "peak of the coupling part Σ d_kj q̈_j (j ≠ k) along the motion", "N·m", "sim",
+             _coupling_peak),
+    Quantity("ti_td_ratio", "T_i/T_d of the PID in standard form (a series form needs ≥ 4)", "", "linear",
+             lambda a, s: _ti_td(a)),
+)}
+
+
+def quantity(name: str, a, s) -> float | None:
+    return QUANTITIES[name].get(a, s)

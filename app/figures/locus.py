@@ -1,0 +1,76 @@
+"""Root loci of a joint's loop against one gain, the closed-loop poles marked."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from app.analysis import linear
+from app.experiments.joint_step import Analysis, Simulation
+from app.figures.common import (BLUE, GREEN, GREY, ORANGE, RED, _axis, _bounded, _complex, _note, _spec, _thin,
+                                figure, fmt, reference_trace)
+
+
+_GAIN_TEXT = {"Kp": ("K_p", "V/rad"), "Kd": ("K_d", "V·s/rad"), "Ki": ("K_i", "V/(rad·s)")}
+
+
+def root_locus_spec(a: Analysis, gain: str) -> dict:
+    """Closed-loop poles as `gain` goes from 0 to ∞ (the other gains as set), the current poles
+    (= linear.closed_loop_poles) marked with red crosses, the jω axis, its crossings."""
+    rl = a.locus(gain)
+    loop = a.loop
+    data: list[dict] = []
+    for j in range(rl.loci.shape[1]):
+        z = rl.loci[:, j]
+        data.append({"type": "scatter", "x": z.real, "y": z.imag, "mode": "lines", "name": "locus",
+                     "legendgroup": "locus", "showlegend": j == 0, "line": {"color": BLUE, "width": 2},
+                     "customdata": rl.gains, "hovertemplate": f"{_GAIN_TEXT[gain][0]} = %{{customdata:.3g}}"
+                                                              "<br>s = %{x:.3g} %{y:+.3g}j<extra></extra>"})
+    data.append({"type": "scatter", "x": rl.start.real, "y": rl.start.imag, "mode": "markers",
+                 "name": f"{_GAIN_TEXT[gain][0]} = 0", "marker": {"symbol": "x-thin", "size": 11,
+                                                                   "color": GREY, "line": {"width": 2, "color": GREY}}})
+    if rl.ends.size:
+        data.append({"type": "scatter", "x": rl.ends.real, "y": rl.ends.imag, "mode": "markers",
+                     "name": "zeros (ends)", "marker": {"symbol": "circle-open", "size": 10, "color": GREY,
+                                                        "line": {"width": 2}}})
+    cross = [(k, w) for k, w in rl.crossings if w > 0]
+    if cross:
+        data.append({"type": "scatter", "x": np.zeros(2 * len(cross)),
+                     "y": np.array([s * w for _, w in cross for s in (1, -1)]), "mode": "markers",
+                     "name": "jω crossing", "marker": {"symbol": "diamond", "size": 9, "color": RED},
+                     "customdata": np.array([k for k, _ in cross for _ in (1, 2)]),
+                     "hovertemplate": f"{_GAIN_TEXT[gain][0]} = %{{customdata:.3g}}<extra>stability limit</extra>"})
+    poles = a.poles
+    data.append({"type": "scatter", "x": poles.real, "y": poles.imag, "mode": "markers",
+                 "name": "current poles", "marker": {"symbol": "x", "size": 14, "color": RED,
+                                                     "line": {"width": 1.5, "color": "white"}},
+                 "hovertemplate": "s = %{x:.4g} %{y:+.4g}j<extra>current pole</extra>"})
+    pts = np.concatenate([poles, rl.start, rl.ends, [1j * w for _, w in cross]])
+    R = 1.35 * max(float(np.max(np.abs(pts))) if pts.size else 1.0, 1e-6)
+    notes = []
+    if not a.stable:
+        notes.append(_note("current setting: UNSTABLE (a pole in the right half plane)"))
+    others = ", ".join(f"{_GAIN_TEXT[g][0]} = {fmt(getattr(loop, g))}" for g in ("Kp", "Kd", "Ki")
+                       if g != gain and (g != "Ki" or loop.structure in ("pid", "pid_error")))
+    layout = {
+        "title": f"Root locus against {_GAIN_TEXT[gain][0]} ({others})",
+        "xaxis": _axis("Re s [rad/s]", range=[-R, 0.3 * R], zeroline=False),
+        "yaxis": _axis("Im s [rad/s]", range=[-0.75 * R, 0.75 * R], scaleanchor="x", scaleratio=1),
+        "shapes": [
+            {"type": "rect", "xref": "x", "yref": "paper", "x0": 0, "x1": 10 * R, "y0": 0, "y1": 1,
+             "fillcolor": "rgba(214,51,108,0.06)", "line": {"width": 0}, "layer": "below"},
+            {"type": "line", "xref": "x", "yref": "paper", "x0": 0, "x1": 0, "y0": 0, "y1": 1,
+             "line": {"color": "#495057", "width": 1.2}},
+            {"type": "line", "xref": "paper", "yref": "y", "x0": 0, "x1": 1, "y0": 0, "y1": 0,
+             "line": {"color": "#ced4da", "width": 1}},
+        ],
+        "annotations": notes + [_note("jω axis · right: unstable", y=0.02, color=GREY, x=0.99)],
+        "legend": {"orientation": "h", "x": 0, "y": 1.0, "yanchor": "bottom", "font": {"size": 12}},
+        "margin": {"l": 62, "r": 16, "t": 70, "b": 46},
+    }
+    layout["annotations"][-1]["yanchor"] = "bottom"
+    return _spec(data, layout)
+
+
+def root_locus(a: Analysis, gain: str) -> go.Figure:
+    return figure(root_locus_spec(a, gain))

@@ -1,0 +1,1 @@
+"""Headless Chromium and websocket clients, shared by the tests, `armlab shoot` and bench/."""

@@ -1,0 +1,44 @@
+"""The lesson's exercises checked against a run: for each, the quantity's value, whether the
+sliders hold the values the exercise gives, and whether the check passes. Data only; the page
+writes it out with app.figures.exercises."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from app.experiments.registry import get
+
+
+@dataclass(frozen=True)
+class ExerciseState:
+    number: int                      # from 1
+    question: str
+    label: str
+    unit: str
+    value: float | None
+    missing: tuple[str, ...]         # given values the sliders do not hold (slider names)
+    waiting: bool                    # a simulated quantity while the simulation is not ready
+    passed: bool
+    wanted: str                      # the check in words ("= 1 ± 0.02", "≤ 0.05")
+
+
+def given_unmet(lesson, given: tuple[tuple[str, float], ...], values: dict[str, float]) -> list[str]:
+    """Names of the exercise's held values that the sliders do not hold (within half a step)."""
+    return [name for name, v in given
+            if abs(values.get(name, math.nan) - v) > 0.5 * lesson.slider(name).step + 1e-12 or
+            math.isnan(values.get(name, math.nan))]
+
+
+def evaluate(lesson, a, s, values: dict[str, float]) -> list[ExerciseState]:
+    """Every exercise of the lesson at the analysis a and the simulation s (None: not ready)."""
+    quantities = get(lesson.scenario.experiment).quantities
+    out = []
+    for i, ex in enumerate(lesson.exercises, 1):
+        q = quantities[ex.check.quantity]
+        missing = tuple(given_unmet(lesson, ex.given, values))
+        value = q.get(a, s)
+        waiting = q.kind == "sim" and s is None
+        passed = not missing and not waiting and ex.check.passes(value)
+        out.append(ExerciseState(i, ex.question, q.label, q.unit, value, missing, waiting, passed,
+                                 ex.check.describe()))
+    return out

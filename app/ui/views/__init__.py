@@ -1,0 +1,16 @@
+"""The views a lesson can ask for (its `views:` list), by name: each builds its GUI or scene
+elements for one browser and redraws them from the page's data. No lesson-specific code here.
+
+VIEWS: name → factory(ViewContext) → View; PLOTS: the names that go in the plot area.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+from app.ui.views import core, diagram, joint, pd, pid
+from app.ui.views.base import PlotView, View, ViewContext
+
+VIEWS: dict[str, Callable[[ViewContext], View]] = {**core.VIEWS, **pid.VIEWS, **pd.VIEWS, **joint.VIEWS, **diagram.VIEWS}
+PLOTS: tuple[str, ...] = core.PLOTS + pid.PLOTS + pd.PLOTS + joint.PLOTS + diagram.PLOTS
+
+__all__ = ["VIEWS", "PLOTS", "View", "PlotView", "ViewContext"]
