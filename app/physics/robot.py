@@ -54,10 +54,15 @@ class Robot:
     ee_frame: str
     visuals: tuple[Visual, ...] = ()
     provenance: str = ""
+    payload: float = 0.0              # kg, a point mass at ee_frame that the file does not have
+    mass_scale: float = 1.0           # every link's mass and inertia times this (not the rotors)
+    file_model: pin.Model | None = field(default=None, repr=False)  # the links as the file has them
     _local: threading.local = field(default_factory=threading.local, init=False, repr=False)
     _j_eff_cache: dict = field(default_factory=dict, init=False, repr=False)
 
     def __post_init__(self) -> None:
+        if self.file_model is None:
+            object.__setattr__(self, "file_model", self.model)
         if len(self.actuators) != self.model.nv:
             raise ValueError(f"{self.name}: {len(self.actuators)} actuators "
                              f"for {self.model.nv} joints")
@@ -72,10 +77,28 @@ class Robot:
         return self.poses[self.home].copy()
 
     def __reduce__(self):
-        """A robot travels to another process (a simulation worker) as its file and its motors:
-        the receiver loads the file (once: loading is cached) and puts these motors in. The
-        pinocchio model and the per-thread scratch space are rebuilt there, never pickled."""
-        return (_restore, (str(self.source), self.actuators))
+        """A robot travels to another process (a simulation worker) as its file, its motors and
+        its variant (payload, mass_scale): the receiver loads the file (once: loading is cached),
+        puts these motors in and makes the variant again. The pinocchio model and the per-thread
+        scratch space are rebuilt there, never pickled."""
+        return (_restore, (str(self.source), self.actuators, self.payload, self.mass_scale))
+
+    def variant(self, payload: float = 0.0, mass_scale: float = 1.0) -> Robot:
+        """The robot of the file with an extra point mass `payload` (kg) at the end-effector
+        frame and every link's mass and inertia multiplied by `mass_scale` (the payload is not
+        scaled). Both values are absolute, counted from the file, not from this robot; the motors
+        (and so the reflected rotor inertia J_m/r²) stay this robot's. variant() is the file's
+        robot. For model mismatch: simulate one, give the controller the other."""
+        if not (payload >= 0 and np.isfinite(payload)):
+            raise ValueError(f"payload must be a finite mass >= 0 kg, got {payload!r}")
+        if not (mass_scale > 0 and np.isfinite(mass_scale)):
+            raise ValueError(f"mass_scale must be a finite number > 0, got {mass_scale!r}")
+        if payload == self.payload and mass_scale == self.mass_scale:
+            return self
+        plain = payload == 0 and mass_scale == 1
+        model = self.file_model if plain else _varied_model(self.file_model, self.ee_frame,
+                                                             float(payload), float(mass_scale))
+        return replace(self, model=model, payload=float(payload), mass_scale=float(mass_scale))
 
     def with_actuators(self, actuators: Sequence[Actuator]) -> Robot:
         """The same links with other motors (e.g. a lesson's slider on r or K_m)."""
@@ -179,9 +202,24 @@ def _vec(x: Any) -> np.ndarray:
     return np.asarray(x, dtype=float)
 
 
-def _restore(source: str, actuators: tuple[Actuator, ...]) -> Robot:
+def _varied_model(model: pin.Model, ee_frame: str, payload: float, mass_scale: float) -> pin.Model:
+    """A copy of model with every body's inertia scaled, then a point mass at ee_frame."""
+    out = model.copy()
+    for j in range(1, out.njoints):
+        body = out.inertias[j]
+        out.inertias[j] = pin.Inertia(mass_scale * body.mass, body.lever.copy(), mass_scale * body.inertia)
+    if payload > 0:
+        frame = out.frames[out.getFrameId(ee_frame)]
+        point = pin.Inertia(payload, frame.placement.translation.copy(), np.zeros((3, 3)))
+        out.inertias[frame.parentJoint] = out.inertias[frame.parentJoint] + point
+    return out
+
+
+def _restore(source: str, actuators: tuple[Actuator, ...], payload: float = 0.0,
+             mass_scale: float = 1.0) -> Robot:
     base = _load(Path(source))
-    return base if actuators == base.actuators else base.with_actuators(actuators)
+    robot = base if actuators == base.actuators else base.with_actuators(actuators)
+    return robot.variant(payload, mass_scale)
 
 
 def list_robots() -> list[str]:
