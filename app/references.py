@@ -1,4 +1,4 @@
-"""Reference motions with their derivatives: step, ramp, quintic and trapezoidal point-to-point.
+"""Reference motions with their derivatives: step, ramp, sine, quintic and trapezoidal point-to-point.
 
 Every reference is vectorised over joints (q0, q1 are arrays of shape (n,) or scalars) and
 returns (value, first derivative, second derivative) at time t. Before its start time t0 a
@@ -83,6 +83,43 @@ class Ramp(Reference):
         dt = np.maximum(np.asarray(ts, float) - self.t0, 0.0)[:, None]
         moving = (dt > 0) | (np.asarray(ts, float)[:, None] == self.t0)
         return self.q0 + self.rate * dt, np.where(moving, self.rate, 0.0), np.zeros((dt.shape[0], self.q0.size))
+
+    @property
+    def duration(self) -> float:
+        return math.inf
+
+
+@dataclass(frozen=True)
+class Sine(Reference):
+    """q0 + A sin(ω (t − t0)) for t ≥ t0, ω = 2π·frequency, with the exact derivatives
+    A ω cos(ω (t − t0)) and −A ω² sin(ω (t − t0)). Per joint: amplitude and frequency are
+    scalars or arrays of shape (n,). It starts at q0 with the velocity A ω (a joint at rest
+    must catch up), and it never comes to rest."""
+
+    q0: np.ndarray
+    amplitude: np.ndarray
+    frequency: np.ndarray
+    t0: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "q0", _arr(self.q0))
+        object.__setattr__(self, "amplitude", _arr(self.amplitude) + 0 * self.q0)
+        object.__setattr__(self, "frequency", _arr(self.frequency) + 0 * self.q0)
+        if not np.all(self.frequency > 0):
+            raise ValueError(f"sine frequency must be > 0 Hz, got {self.frequency!r}")
+
+    def sample(self, t: float):
+        q, v, a = self.sample_many(np.array([t]))
+        return q[0], v[0], a[0]
+
+    def sample_many(self, ts):
+        ts = np.asarray(ts, float)[:, None]
+        w = 2 * np.pi * self.frequency
+        phase = w * np.maximum(ts - self.t0, 0.0)
+        on = ts >= self.t0
+        A = self.amplitude
+        return (self.q0 + A * np.sin(phase), np.where(on, A * w * np.cos(phase), 0.0),
+                -A * w**2 * np.sin(phase))
 
     @property
     def duration(self) -> float:
@@ -176,10 +213,11 @@ class Trapezoid(Reference):
 
 
 def make_reference(kind: str, q0, q1=None, **params) -> Reference:
-    """Build a reference by name: step, ramp (rate=…), quintic (T=…), trapezoid (v_max=…, a_max=…)."""
-    kinds = {"step": Step, "ramp": Ramp, "quintic": Quintic, "trapezoid": Trapezoid}
+    """Build a reference by name: step, ramp (rate=…), sine (amplitude=…, frequency=…),
+    quintic (T=…), trapezoid (v_max=…, a_max=…)."""
+    kinds = {"step": Step, "ramp": Ramp, "sine": Sine, "quintic": Quintic, "trapezoid": Trapezoid}
     if kind not in kinds:
         raise ValueError(f"unknown reference kind {kind!r}; allowed: {', '.join(kinds)}")
-    if kind == "ramp":
-        return Ramp(q0, **params)
+    if kind in ("ramp", "sine"):
+        return kinds[kind](q0, **params)
     return kinds[kind](q0, q1, **params)

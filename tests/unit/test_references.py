@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from app.references import Quintic, Ramp, Step, Trapezoid, make_reference
+from app.references import Quintic, Ramp, Sine, Step, Trapezoid, make_reference
 
 
 def _fd_check(ref, ts, h=1e-6, tol=1e-5):
@@ -64,6 +64,35 @@ def test_trapezoid_triangular_when_short():
     assert peak == pytest.approx(math.sqrt(0.1), rel=1e-3)
 
 
+def test_sine_values_and_derivatives():
+    A, f, q0 = np.array([0.5, -0.2]), np.array([0.5, 2.0]), np.array([0.1, 1.0])
+    s = Sine(q0, A, f, t0=0.3)
+    w = 2 * math.pi * f
+    for t in (0.3, 0.55, 1.7):
+        q, v, a = s.sample(t)
+        ph = w * (t - 0.3)
+        np.testing.assert_allclose(q, q0 + A * np.sin(ph), rtol=0, atol=1e-15)
+        np.testing.assert_allclose(v, A * w * np.cos(ph), rtol=1e-14)
+        np.testing.assert_allclose(a, -(w**2) * (q - q0), rtol=1e-12, atol=1e-12)   # q̈ = −ω² (q − q0)
+    _fd_check(s, np.linspace(0.31, 2.9, 23))
+    # before t0: at rest at q0
+    q, v, a = s.sample(0.1)
+    assert np.array_equal(q, q0) and not v.any() and not a.any()
+    assert s.duration == math.inf
+
+
+def test_sample_many_is_sample_at_every_time():
+    ts = np.linspace(-0.2, 2.5, 41)
+    for ref in (Sine([0.0, 1.0], 0.3, [1.0, 0.25], t0=0.1), Quintic([0.0, 1.0], [1.0, -1.0], T=2.0)):
+        many = ref.sample_many(ts)
+        for k in range(3):
+            one = np.array([ref.sample(float(t))[k] for t in ts])
+            np.testing.assert_array_equal(many[k], one)
+
+
 def test_make_reference_refuses_unknown():
-    with pytest.raises(ValueError, match="allowed: step, ramp, quintic, trapezoid"):
-        make_reference("sine", [0.0], [1.0])
+    assert isinstance(make_reference("sine", [0.0], amplitude=0.1, frequency=1.0), Sine)
+    with pytest.raises(ValueError, match="allowed: step, ramp, sine, quintic, trapezoid"):
+        make_reference("chirp", [0.0], [1.0])
+    with pytest.raises(ValueError, match="frequency"):
+        Sine([0.0], 0.1, 0.0)
