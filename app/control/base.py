@@ -9,6 +9,8 @@ ideal joint torques (I.4, II).
 Each sample the simulator calls, in this order:
     u = ctrl.output(t, y_ref, y_ref_dot, y, y_dot)   # the demand, from the current state
     ctrl.commit(u_applied)                           # after saturation: advance internal states
+(the protocol app.physics.law.ControlLaw; a SampleController is called with
+output_sample(sample) instead, which carries the whole state and q*, q̇*, q̈*)
 so that integrators, filters and observers see the command that was really applied
 (anti-windup by back-calculation and observers both need it). commit() advances the states
 with the inputs of the latest output() call; output() may be called again before commit()
@@ -29,12 +31,16 @@ and C_r = C_y for a controller acting on the error alone.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from typing import ClassVar
 
 import numpy as np
+
+from app.physics.law import ControlSample
 
 
 class Controller(ABC):
     period: float
+    uses_sample: ClassVar[bool] = False   # True: the simulator calls output_sample instead
 
     def __init__(self, period: float) -> None:
         if not period > 0:
@@ -52,3 +58,21 @@ class Controller(ABC):
 
     def commit(self, u_applied: np.ndarray) -> None:
         """Advance internal states with the command actually applied (after saturation)."""
+
+
+class SampleController(Controller):
+    """A law that needs the whole sample (app.physics.law.ControlSample): measured q, q̇, i and
+    the reference q*, q̇*, q̈*, link side and in controller coordinates. Model-based laws are
+    given the controller's model of the robot at construction (it may differ from the robot
+    that is simulated)."""
+
+    uses_sample: ClassVar[bool] = True
+
+    @abstractmethod
+    def output_sample(self, sample: ControlSample) -> np.ndarray:
+        """The command demanded at this sample (before saturation). Must not change state."""
+
+    def output(self, t: float, y_ref: np.ndarray, y_ref_dot: np.ndarray,
+               y: np.ndarray, y_dot: np.ndarray) -> np.ndarray:
+        raise TypeError(f"{type(self).__name__} needs the reference's acceleration and the whole "
+                        f"state: call output_sample(sample) (the simulator does)")

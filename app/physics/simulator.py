@@ -9,7 +9,10 @@ reflected motor friction B_m/r² and Coulomb friction T_c/r. Two drive modes:
   drive would need, i = r τ / K_m.
 
 The controller is sampled every ``control_period`` (an integer number of steps) and its
-command held in between (zero-order hold), after saturation at the drive's limit.
+command held in between (zero-order hold), after saturation at the drive's limit. What the
+simulator calls on it is the protocol of app.physics.law: output(t, y*, ẏ*, y, ẏ) for the
+chapter I laws, or output_sample(sample) with the whole state and q*, q̇*, q̈* for a law that
+asks for it (uses_sample = True).
 
 Integration (step h): the electrical equation and every term linear in q̇ (B_m/r², the
 back-emf damping K_b K_m/(r² (R + L/h))) are taken implicitly (backward Euler), the rest of the
@@ -28,7 +31,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from app.control.base import Controller
+from app.physics.law import ControlLaw, ControlSample
 from app.references import Reference
 
 # A callable giving a link-side torque vector from (t, q, q̇, q*) — disturbances and feedforwards.
@@ -139,7 +142,7 @@ class Simulator:
         """Link-side angle → controller coordinates (θ_m = q/r in voltage mode, q in torque mode)."""
         return q / self.r if self.mode == "voltage" else q
 
-    def run(self, controller: Controller, reference: Reference, duration: float,
+    def run(self, controller: ControlLaw, reference: Reference, duration: float,
             q0: np.ndarray | None = None, qd0: np.ndarray | None = None, i0: np.ndarray | None = None,
             disturbance: TorqueFn | None = None, feedforward: TorqueFn | None = None,
             noise_std: float = 0.0, seed: int = 0, blowup: float = 1e3) -> SimResult:
@@ -208,8 +211,15 @@ class Simulator:
         demand_log = np.zeros((n_ctrl, n))
         # the reference and the measurement noise at every control sample, computed at once
         t_ctrl = np.arange(n_ctrl) * (m * h)
-        ref_q, ref_qd, _ = reference.sample_many(t_ctrl)
+        ref_q, ref_qd, ref_qdd = reference.sample_many(t_ctrl)
         ref_y, ref_yd = ref_q * scale, ref_qd * scale
+        sample = None
+        if getattr(controller, "uses_sample", False):  # decided once: the richer entry point
+            sample = ControlSample(self.mode, r)
+            ref_ydd = ref_qdd * scale
+            for arr in (ref_q, ref_qd, ref_qdd, ref_y, ref_yd, ref_ydd):
+                arr.flags.writeable = False
+            i_now = z[2 * n:3 * n] if voltage else None
         noise = np.random.default_rng(seed).normal(0.0, noise_std, (n_ctrl, n)) if noise_std > 0 else None
 
         q_ref, _, _ = reference.sample(-h)
@@ -224,7 +234,17 @@ class Simulator:
                 y = q * scale
                 if noise is not None:
                     y += noise[j]
-                demand = controller.output(t, ref_y[j], ref_yd[j], y, qd * scale)
+                if sample is None:
+                    demand = controller.output(t, ref_y[j], ref_yd[j], y, qd * scale)
+                else:
+                    s = sample
+                    s.t, s.k = t, j
+                    s.q_ref, s.qd_ref, s.qdd_ref = ref_q[j], ref_qd[j], ref_qdd[j]
+                    s.y_ref, s.y_ref_dot, s.y_ref_ddot = ref_y[j], ref_yd[j], ref_ydd[j]
+                    s.y, s.y_dot = y, qd * scale
+                    s.q, s.qd = y / scale, qd.copy()
+                    s.i = i_now.copy() if voltage else r * held / Km
+                    demand = controller.output_sample(s)
                 if feedforward is None:
                     minimum(maximum(demand, neg_lim), lim, out=held)
                     controller.commit(held)
