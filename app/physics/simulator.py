@@ -226,6 +226,7 @@ class Simulator:
         controller.reset(n, (q_ref - q) * scale)
         stable, t_bad, last = True, None, n_steps
         minimum, maximum, dot = np.minimum, np.maximum, np.dot
+        output = controller.output
         for k in range(N):
             if k % m == 0:  # controller sample, command held (clipped to the drive) until the next one
                 t = k * h
@@ -235,7 +236,7 @@ class Simulator:
                 if noise is not None:
                     y += noise[j]
                 if sample is None:
-                    demand = controller.output(t, ref_y[j], ref_yd[j], y, qd * scale)
+                    demand = output(t, ref_y[j], ref_yd[j], y, qd * scale)
                 else:
                     s = sample
                     s.t, s.k = t, j
