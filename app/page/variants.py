@@ -39,9 +39,11 @@ def run(exp: Request, loops: Loops = None) -> Result:
 
 
 def key(exp: Request, loops: Loops = None) -> tuple:
-    """A hashable identity of a job: the robot's file and motors, every field, the loops."""
+    """A hashable identity of a job: the robot's file, motors and variant (payload, mass scale),
+    every other field, the loops."""
+    robot = exp.robot
     fields = tuple((f.name, getattr(exp, f.name)) for f in dataclasses.fields(exp) if f.name != "robot")
-    return str(exp.robot.source), exp.robot.actuators, fields, loops
+    return str(robot.source), robot.actuators, (robot.payload, robot.mass_scale), fields, loops
 
 
 class _Results:
