@@ -1,7 +1,7 @@
 """Figures of the actuated joint (course I.1): the full motor model against the reduced one, the
 effective inertia J_eff(q) along a motion, the parts of the disturbance d_k and the gear-ratio
-sweep. Pure functions of the page's data (app.ui.model) → plotly specs / Markdown, as in
-app/ui/figures.py; the numbers come from app.analysis.motor_models and app.analysis.coupling.
+sweep. Pure functions of the page's data (app.experiments.joint_step) → plotly specs / Markdown, as in
+app/figures/common.py; the numbers come from app.analysis.motor_models and app.analysis.coupling.
 """
 from __future__ import annotations
 

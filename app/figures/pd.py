@@ -1,5 +1,5 @@
 """Figures of the PD-law and accuracy views (course I.2.2): pure functions of the page's data
-(app.ui.model) → plotly specs / Markdown, like app/ui/figures.py, whose helpers they reuse.
+(app.experiments.joint_step) → plotly specs / Markdown, with the helpers of app/figures/common.py.
 
 - the two PD structures at the same gains (error PD, zero at −1/T_d, and velocity feedback),
   their step responses and voltages, and the poles and zeros of their Θ/Θ*;
