@@ -18,16 +18,6 @@ from app.references import Quintic
 T = 1e-3
 
 
-@pytest.fixture(scope="module")
-def puma():
-    return load_robot("puma560")
-
-
-@pytest.fixture(scope="module")
-def planar():
-    return load_robot("planar2r")
-
-
 def motor(robot):
     """r, R, K_m, J_m, B_eff per joint, read from the robot file's actuators."""
     acts = robot.actuators

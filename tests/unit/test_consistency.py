@@ -16,11 +16,6 @@ from app.references import Step
 W = np.logspace(-1, 4, 60)
 
 
-@pytest.fixture(scope="module")
-def pendulum():
-    return load_robot("pendulum")
-
-
 def _fresp(G):
     return np.array([complex(G(1j * w)) for w in W])
 

@@ -33,11 +33,6 @@ class Recorder(SampleController):
         return self.inner.output(s.t, s.y_ref, s.y_ref_dot, s.y, s.y_dot)
 
 
-@pytest.fixture(scope="module")
-def planar():
-    return load_robot("planar2r")
-
-
 def recorded(law: Recorder, name: str) -> np.ndarray:
     return np.array([row[name] for row in law.rows])
 

@@ -7,11 +7,6 @@ from app.analysis.coupling import disturbance_parts, gear_sweep, j_eff_along
 from app.physics.robot import load_robot
 
 
-@pytest.fixture(scope="module")
-def puma():
-    return load_robot("puma560")
-
-
 def test_parts_add_up_to_rnea(puma):
     """τ_k (rnea, links only) = d_kk q̈_k + coupling + velocity + gravity, at random states."""
     rng = np.random.default_rng(1)

@@ -16,21 +16,6 @@ L_PENDULUM = 0.45          # joint axis to the tip frame, robots/pendulum.urdf
 L1, L2 = 0.5, 0.4          # robots/planar2r.urdf
 
 
-@pytest.fixture(scope="module")
-def pendulum():
-    return load_robot("pendulum")
-
-
-@pytest.fixture(scope="module")
-def planar():
-    return load_robot("planar2r")
-
-
-@pytest.fixture(scope="module")
-def puma():
-    return load_robot("puma560")
-
-
 def test_payload_on_the_pendulum_adds_m_g_l_sin_q_and_m_l2(pendulum):
     m = 1.5
     heavy = pendulum.variant(payload=m)

@@ -25,21 +25,6 @@ def random_states(robot, n, seed=RNG_SEED):
         yield q, rng.normal(size=robot.nq), rng.normal(size=robot.nq)
 
 
-@pytest.fixture(scope="module")
-def puma():
-    return load_robot("puma560")
-
-
-@pytest.fixture(scope="module")
-def planar():
-    return load_robot("planar2r")
-
-
-@pytest.fixture(scope="module")
-def pendulum():
-    return load_robot("pendulum")
-
-
 # --- PUMA 560: Corke & Armstrong-Hélouvry, ICRA 1994 -------------------------------------------
 def test_puma_gravity_at_qn_matches_published_check_value(puma):
     assert np.allclose(puma.poses["qn"], [0, PI / 4, PI, 0, PI / 4, 0], atol=1e-15)

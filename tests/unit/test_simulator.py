@@ -33,11 +33,6 @@ def fast_electrics(robot, L=1e-5):
     return robot.with_actuators(tuple(replace(a, L=L) for a in robot.actuators))
 
 
-@pytest.fixture(scope="module")
-def pendulum():
-    return load_robot("pendulum")
-
-
 def j_eff(robot, k=0, q=None):
     q = robot.q_home() if q is None else q
     a = robot.actuators[k]
