@@ -11,7 +11,6 @@ from app import ROOT
 from app.control import PDTacho
 from app.control.base import SampleController
 from app.physics.law import ControlSample
-from app.physics.robot import load_robot
 from app.physics.simulator import Simulator
 from app.references import Quintic, Sine
 

@@ -4,7 +4,6 @@ import pinocchio as pin
 import pytest
 
 from app.analysis.coupling import disturbance_parts, gear_sweep, j_eff_along
-from app.physics.robot import load_robot
 
 
 def test_parts_add_up_to_rnea(puma):

@@ -8,7 +8,6 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from app.physics.robot import load_robot
 from app.physics.simulator import Simulator
 
 GRAV = 9.81
