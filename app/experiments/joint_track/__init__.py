@@ -1,0 +1,47 @@
+"""joint-track, the experiment of chapter I.3: the whole arm follows a joint-space motion (a
+quintic between two poses, or a sine per joint), every joint under pd, pid, feedforward (xi1) or
+computed torque (xi1 + xi2), in voltage or torque mode; the simulated robot may carry an
+unmodelled payload and mass_scale, the controller's model is the nominal robot.
+
+    spec      what it accepts: JointTrack, PARAMS, CONTROLLERS, MOTIONS, MODES
+    design    resolve(): poses, per-joint values, the default gains (joint-step's rule)
+    laws      the control law of each controller and mode (LinkFeedforward for torque mode)
+    simulate  the two robots, the motion, the rest state, the run, the metrics; run_job()
+    protocol  analyse, simulation, from_lesson, values_of, QUANTITIES
+    cli       `armlab run joint-track`
+
+TYPE is this experiment behind the protocol of app.experiments.base.
+"""
+from __future__ import annotations
+
+from app.experiments.joint_track import cli
+from app.experiments.joint_track.design import JointLoop, resolve
+from app.experiments.joint_track.laws import LinkFeedforward, make_law
+from app.experiments.joint_track.protocol import (QUANTITIES, Analysis, Simulation, analyse, from_lesson,
+                                                  simulation, values_of)
+from app.experiments.joint_track.simulate import metrics, motion, rest_state, robots, run_job, simulate
+from app.experiments.joint_track.spec import CONTROLLERS, MODES, MOTIONS, PARAMS, JointTrack, load
+
+
+class _JointTrackType:
+    name = "joint-track"
+    request_type = JointTrack
+    params = PARAMS
+    controllers = CONTROLLERS
+    references = MOTIONS
+    choices = {"mode": MODES, "motion": MOTIONS}
+    quantities = QUANTITIES
+
+    from_lesson = staticmethod(from_lesson)
+    analyse = staticmethod(analyse)
+    run_job = staticmethod(run_job)
+    simulation = staticmethod(simulation)
+    values_of = staticmethod(values_of)
+    cli = cli
+
+
+TYPE = _JointTrackType()
+
+__all__ = ["TYPE", "JointLoop", "resolve", "LinkFeedforward", "make_law", "QUANTITIES", "Analysis", "Simulation",
+           "analyse", "from_lesson", "simulation", "values_of", "metrics", "motion", "rest_state", "robots",
+           "run_job", "simulate", "CONTROLLERS", "MODES", "MOTIONS", "PARAMS", "JointTrack", "load"]

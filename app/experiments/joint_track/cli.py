@@ -1,0 +1,116 @@
+"""`armlab run joint-track …`: its options, the run, and the lines printed without --json."""
+from __future__ import annotations
+
+import argparse
+
+from app.experiments.joint_track.design import resolve
+from app.experiments.joint_track.simulate import run_job
+from app.experiments.joint_track.spec import CONTROLLERS, MODES, MOTIONS, PARAMS, PER_JOINT, load
+from app.params import ParamError, parse_assignments
+
+HELP = "the whole arm follows a joint-space motion (quintic or sine), every joint under its controller"
+
+UNITS = {
+    "errors": "e = q* − q at the link, rad (max |e|, rms e, final e signed), one value per joint",
+    "peak_torque": "link torque delivered by the drive, N·m, per joint",
+    "peak_voltage": "armature voltage, V, per joint (voltage mode)",
+    "gains": "voltage mode: motor side, Kp V/rad, Kd V·s/rad, Ki V/(rad·s); "
+             "torque mode: at the link, Kp N·m/rad, Kd N·m·s/rad, Ki N·m/(rad·s)",
+    "poses": "rad at the link", "J_eff": "kg·m², motor side (worst case)", "B_eff": "N·m·s/rad, motor side",
+    "times": "s", "payload": "kg", "us_per_step": "µs of wall clock per control step (this machine)",
+}
+
+
+def add_arguments(run: argparse.ArgumentParser) -> None:
+    run.add_argument("--robot", default="puma560")
+    run.add_argument("--controller", default="pd", choices=list(CONTROLLERS))
+    run.add_argument("--mode", default="voltage", choices=list(MODES))
+    run.add_argument("--motion", default="quintic", choices=list(MOTIONS))
+    run.add_argument("--from", dest="q_from", metavar="POSE",
+                     help="start pose (sine: its centre): a named pose or comma-separated rad; default home")
+    run.add_argument("--to", dest="q_to", metavar="POSE", help="target pose of the quintic (PUMA default qs)")
+    run.add_argument("--set", action="append", metavar="NAME=VALUE",
+                     help=", ".join(PARAMS) + f" ({', '.join(PER_JOINT)}: one value or comma-separated per joint)")
+    run.add_argument("--duration", type=float, default=1.0,
+                     help="quintic: seconds simulated after the move ends; sine: seconds simulated in total")
+    run.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def parse_set(items: list[str]) -> dict:
+    """--set values: per-joint names take comma-separated lists, the rest plain floats."""
+    plain, out = [], {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if sep and name in PER_JOINT and "," in text:
+            try:
+                vals = tuple(float(x) for x in text.split(","))
+            except ValueError:
+                raise ParamError(f"{name} must be numbers separated by commas, got {text.strip()!r}") from None
+            out[name] = tuple(PARAMS[name].check(v) for v in vals)
+        else:
+            plain.append(item)
+    out.update(parse_assignments(plain, PARAMS))
+    return out
+
+
+def _pose_arg(text):
+    if text is None or "," not in text and not _is_number(text):
+        return text
+    try:
+        return tuple(float(x) for x in text.split(","))
+    except ValueError:
+        raise ParamError(f"a pose is a pose name or comma-separated joint values in rad, got {text!r}") from None
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def run(args: argparse.Namespace) -> dict:
+    """The JSON object of one run (params, metrics, cost, units); ParamError when refused."""
+    from app.physics.robot import list_robots
+
+    values = parse_set(args.set or [])
+    if args.robot not in list_robots():
+        raise ParamError(f"unknown robot {args.robot!r}; allowed: {', '.join(list_robots())}")
+    if "lut" in values:
+        values["lut"] = values["lut"] if values["lut"] != int(values["lut"]) else int(values["lut"])
+    exp = load(args.robot, controller=args.controller, mode=args.mode, motion=args.motion,
+               q_from=_pose_arg(args.q_from), q_to=_pose_arg(args.q_to), duration=args.duration, **values)
+    exp, loops = resolve(exp)
+    _, m, us = run_job(exp, loops)
+    params = {"robot": exp.robot.name, "controller": exp.controller, "mode": exp.mode, "motion": exp.motion,
+              "controller_model": "the robot file's nominal robot", "q_from": list(exp.q_from),
+              "q_to": None if exp.q_to is None else list(exp.q_to),
+              "Kp": list(exp.Kp), "Kd": list(exp.Kd), "Ki": list(exp.Ki),
+              "J_eff": [lp.J_eff for lp in loops], "B_eff": [lp.B_eff for lp in loops], "r": [lp.r for lp in loops],
+              "duration": exp.duration, "simulated": exp.duration + (exp.T_move if exp.motion == "quintic" else 0.0)}
+    for name in ("T_move", "payload", "mass_scale", "lut", "gravity_only", "period", "dt", "coulomb"):
+        params[name] = getattr(exp, name)
+    if exp.motion == "sine":
+        params.update(amplitude=list(exp.amplitude), frequency=list(exp.frequency))
+    return {"params": params, "metrics": m, "cost": {"us_per_step": us}, "units": UNITS}
+
+
+def summary(out: dict) -> list[str]:
+    p, m = out["params"], out["metrics"]
+
+    def row(xs):
+        return "  ".join(f"{x:10.4g}" for x in xs)
+
+    lines = [f"joint-track  robot={p['robot']}  controller={p['controller']}  mode={p['mode']}  motion={p['motion']}"
+             f"  payload={p['payload']:g} kg  mass_scale={p['mass_scale']:g}",
+             f"  {'Kp':<14}{row(p['Kp'])}", f"  {'Kd':<14}{row(p['Kd'])}"]
+    if p["controller"] == "pid":
+        lines.append(f"  {'Ki':<14}{row(p['Ki'])}")
+    lines.append(f"simulated ({p['simulated']:g} s, stable={m['stable']}, saturated={m['saturated']}):")
+    for key in ("max_error", "rms_error", "final_error", "peak_torque", "peak_voltage"):
+        if key in m:
+            lines.append(f"  {key:<14}{row(m[key])}")
+    lines.append(f"  controller cost {out['cost']['us_per_step']:.3g} µs per step")
+    return lines

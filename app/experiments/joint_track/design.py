@@ -1,0 +1,141 @@
+"""Resolving a joint-track request: the poses, the per-joint values, the default gains.
+
+Default gains follow joint-step's rule (app.experiments.joint_step.design.default_gains) on the
+controller's nominal model: ω_n = max(30 rad/s, B_eff/J_eff), ζ = 1, J_eff the joint's worst case
+over the joint ranges, K_i = K_p ω_n / 5 for pid. A K_p that is set keeps the rule for the rest:
+K_d for ζ = 1 and K_i = K_p ω_n / 5 with ω_n = √(K_p K_m / (R J_eff)), as joint-step does.
+
+Torque mode: the same closed loop seen from the link. Joint k's link-side model is
+(J_eff/r²) q̈ + (B_m/r²) q̇ = τ (the back-emf damping K_b K_m/R is gone with the current drive), so
+the voltage-mode gains (motor side) become
+    Kp_link = (K_m/R) Kp / r²,   Kd_link = (K_m/R)(Kd + K_b) / r²,   Ki_link = (K_m/R) Ki / r²,
+which gives exactly the voltage loop's characteristic polynomial J_eff s² + (B_eff + K_m Kd/R) s
++ K_m Kp/R (times 1/r²): the same ω_n = max(30, B_eff/J_eff) and ζ = 1 on J_link = J_eff/r².
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+import math
+
+import numpy as np
+
+from app.experiments.joint_step.design import critical_kd, default_gains
+from app.experiments.joint_track.spec import CONTROLLERS, MODES, MOTIONS, PARAMS, PER_JOINT, JointTrack
+from app.params import ParamError
+from app.physics.robot import Robot
+
+DEFAULT_TARGET = {"puma560": "qs"}   # else: the first named pose that differs from home
+
+
+@dataclass(frozen=True)
+class JointLoop:
+    """One joint's loop as the controller designs it (nominal model). Gains in the mode's units:
+    voltage: V/rad, V·s/rad, V/(rad·s) motor side; torque: N·m/rad, N·m·s/rad, N·m/(rad·s) link."""
+
+    Kp: float
+    Kd: float
+    Ki: float
+    J_eff: float     # worst case J_m + r² d_kk, motor side, kg·m²
+    B_eff: float     # B_m + K_b K_m / R, motor side, N·m·s/rad
+    r: float
+
+
+def per_joint(name: str, value, n: int) -> tuple[float, ...]:
+    """One value for every joint, or exactly n of them; each checked against PARAMS[name]."""
+    vals = (value,) if np.isscalar(value) else tuple(value)
+    if len(vals) not in (1, n):
+        raise ParamError(f"{name} needs 1 value or {n} (one per joint), got {len(vals)}")
+    return tuple(PARAMS[name].check(float(v)) for v in vals) * (n if len(vals) == 1 else 1)
+
+
+def pose(robot: Robot, value, what: str) -> tuple[float, ...]:
+    """A named pose of the robot file, or joint values (rad), checked against the joint limits."""
+    if isinstance(value, str):
+        if value not in robot.poses:
+            raise ParamError(f"unknown pose {value!r} for {what}; allowed: {', '.join(robot.poses)} "
+                             f"or {robot.nq} comma-separated joint values in rad")
+        q = robot.poses[value]
+    else:
+        q = np.asarray(value, float).ravel()
+        if q.size != robot.nq:
+            raise ParamError(f"{what} has {q.size} joint values; {robot.name} needs {robot.nq}")
+    check_limits(robot, q, what)
+    return tuple(float(x) for x in q)
+
+
+def check_limits(robot: Robot, q, what: str) -> None:
+    tol = 1e-6   # the files write π to a few digits
+    for k, x in enumerate(q):
+        lo, hi = robot.q_lower[k], robot.q_upper[k]
+        if not (np.isfinite(x) and lo - tol <= x <= hi + tol):
+            raise ParamError(f"{what}: joint {k + 1} = {x:g} rad is beyond its limits; allowed {lo:g} … {hi:g} rad")
+
+
+def default_target(robot: Robot) -> str:
+    if robot.name in DEFAULT_TARGET and DEFAULT_TARGET[robot.name] in robot.poses:
+        return DEFAULT_TARGET[robot.name]
+    home = robot.q_home()
+    return next(n for n, q in robot.poses.items() if np.max(np.abs(q - home)) > 1e-9)
+
+
+def _choice(name: str, value, allowed) -> None:
+    if value not in allowed:
+        raise ParamError(f"unknown {name} {value!r}; allowed: {', '.join(allowed)}")
+
+
+def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
+    """Every default filled and checked (ParamError otherwise), and the loop of each joint."""
+    _choice("controller", exp.controller, CONTROLLERS)
+    _choice("mode", exp.mode, MODES)
+    _choice("motion", exp.motion, MOTIONS)
+    robot, n = exp.robot, exp.robot.nq
+    for name in ("T_move", "payload", "mass_scale", "lut", "gravity_only", "period", "dt", "coulomb"):
+        PARAMS[name].check(float(getattr(exp, name)))
+    if exp.lut != int(exp.lut) or exp.lut == 1:
+        raise ParamError(f"lut = {exp.lut:g} must be 0 (online) or a whole number of table points >= 2")
+    if exp.gravity_only not in (0, 1):
+        raise ParamError(f"gravity_only = {exp.gravity_only:g}: allowed 0 or 1")
+    if exp.Ki is not None and exp.controller != "pid" and np.any(np.asarray(exp.Ki, float) != 0):
+        raise ParamError("Ki belongs to the pid controller; allowed for " + exp.controller + ": Kp, Kd")
+    if (exp.lut or exp.gravity_only) and exp.controller != "computed-torque":
+        raise ParamError("lut and gravity_only belong to the computed-torque controller")
+    if not 0 < exp.duration <= 60:
+        raise ParamError(f"duration = {exp.duration:g} s is out of range: allowed 0 … 60 s")
+    m = round(exp.period / exp.dt)
+    if m < 1 or abs(m * exp.dt - exp.period) > 1e-9 * exp.period:
+        raise ParamError(f"period = {exp.period:g} s must be a whole multiple of dt = {exp.dt:g} s")
+    q_from = pose(robot, robot.home if exp.q_from is None else exp.q_from, "the start pose (--from)")
+    amp, freq = per_joint("amplitude", exp.amplitude, n), per_joint("frequency", exp.frequency, n)
+    if exp.motion == "quintic":
+        q_to = pose(robot, default_target(robot) if exp.q_to is None else exp.q_to, "the target pose (--to)")
+    else:
+        if exp.q_to is not None:
+            raise ParamError("motion sine swings about --from (its centre): --to is for motion quintic")
+        q_to = None
+        c, a = np.array(q_from), np.abs(amp)
+        check_limits(robot, c + a, "the sine's upper swing (--from + amplitude)")
+        check_limits(robot, c - a, "the sine's lower swing (--from − amplitude)")
+    loops = design_loops(exp, robot)
+    exp = replace(exp, q_from=q_from, q_to=q_to, amplitude=amp, frequency=freq, lut=int(exp.lut),
+                  Kp=tuple(lp.Kp for lp in loops), Kd=tuple(lp.Kd for lp in loops),
+                  Ki=tuple(lp.Ki for lp in loops))
+    return exp, loops
+
+
+def design_loops(exp: JointTrack, robot: Robot) -> tuple[JointLoop, ...]:
+    n = robot.nq
+    given = {g: (None if getattr(exp, g) is None else per_joint(g, getattr(exp, g), n)) for g in ("Kp", "Kd", "Ki")}
+    pid = exp.controller == "pid"
+    loops = []
+    for k, act in enumerate(robot.actuators):
+        J = robot.j_eff_range(k).worst
+        c = 1.0 if exp.mode == "voltage" else act.Km / (act.R * act.r**2)   # motor V-gain → link N·m-gain
+        Kp_v = default_gains(act, J, "pd")[0] if given["Kp"] is None else given["Kp"][k] / c
+        Kd_v = critical_kd(act, J, Kp_v)
+        wn = math.sqrt(Kp_v * act.Km / (act.R * J))
+        Kp = c * Kp_v
+        Kd = (c * (Kd_v + act.Kb) if exp.mode == "torque" else Kd_v) if given["Kd"] is None else given["Kd"][k]
+        Ki = (c * Kp_v * wn / 5 if given["Ki"] is None else given["Ki"][k]) if pid else 0.0
+        loops.append(JointLoop(Kp=float(Kp), Kd=float(Kd), Ki=float(Ki), J_eff=float(J),
+                               B_eff=float(act.B_eff), r=float(act.r)))
+    return tuple(loops)

@@ -1,0 +1,80 @@
+"""The control law of every joint, built on the controller's (nominal) model.
+
+Voltage mode uses app.control as it is: PDTacho (v = Kp(θ* − θ) − Kd θ̇), PID (derivative on the
+measured velocity), Feedforward (xi1 + PD) and ComputedTorque (xi1 + xi2 + PD, xi2 from
+NewtonEuler, LookupTable or GravityOnly).
+
+Torque mode (app.control's Feedforward and ComputedTorque work in volts only) uses the small
+LinkFeedforward below: τ = Kp(q* − q) − Kd q̇ + τ_ff, at the link, with
+  feedforward:     τ_ff = (J_eff/r²) q̈* + (B_m/r²) q̇* + Kd q̇*   (the decoupled part, with each
+                   joint's constant mean J_eff, as app.control's Feedforward uses in volts);
+  computed torque: τ_ff = D̂(q*) q̈* + Ĉ(q*, q̇*) q̇* + ĝ(q*) + (J_m/r²) q̈* + (B_m/r²) q̇* + Kd q̇*
+                   (the model's inverse dynamics with its rotors); with gravity_only, the
+                   decoupled part + ĝ(q*), as ComputedTorque with GravityOnly in volts.
+The Kd q̇* term turns the tachometer's −Kd q̇ into Kd (q̇* − q̇), as xi1 does in voltage mode.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from app.control import (PID, ComputedTorque, Feedforward, GravityOnly, LookupTable, NewtonEuler, PDTacho,
+                         SampleController)
+from app.control.computed_torque import resolve_j_eff
+from app.physics.law import ControlSample
+
+
+class LinkFeedforward(SampleController):
+    """τ = u_fb + τ_ff at the link (torque mode); see the module docstring. xi2: an
+    app.control.inverse_dynamics source, or None for the decoupled feedforward alone."""
+
+    def __init__(self, feedback: PDTacho, model, xi2=None) -> None:
+        super().__init__(feedback.period)
+        self.feedback, self.source = feedback, xi2
+        acts = model.actuators
+        r = np.array([a.r for a in acts])
+        self.b_link = np.array([a.Bm for a in acts]) / r**2 + np.asarray(feedback.Kd, float)
+        if xi2 is not None and xi2.includes_inertia:
+            self.j_link = np.array([a.Jm for a in acts]) / r**2
+        else:
+            self.j_link = resolve_j_eff(model, "mean") / r**2
+        self.tau_ff = np.zeros(r.size)
+
+    def reset(self, n: int, e0=None) -> None:
+        self.feedback.reset(n, e0)
+
+    def output_sample(self, s: ControlSample) -> np.ndarray:
+        if s.mode != "torque":
+            raise ValueError("LinkFeedforward works at the link in N·m: run it in torque mode")
+        ff = self.j_link * s.qdd_ref + self.b_link * s.qd_ref
+        if self.source is not None:
+            ff = ff + self.source.torque(s.t, s.q_ref, s.qd_ref, s.qdd_ref)
+        self.tau_ff = ff
+        return self.feedback.output(s.t, s.y_ref, s.y_ref_dot, s.y, s.y_dot) + ff
+
+    def commit(self, u_applied: np.ndarray) -> None:
+        self.feedback.commit(u_applied - self.tau_ff)
+
+
+def xi2_source(exp, model, reference, t_end: float):
+    """Where computed torque gets xi2: gravity only, a table of exp.lut points over the motion
+    (t_end: the motion's end, or the run's for a sine), or Newton–Euler online."""
+    if exp.gravity_only:
+        return GravityOnly(model)
+    if exp.lut:
+        return LookupTable(model, reference, exp.lut, t_end=t_end)
+    return NewtonEuler(model)
+
+
+def make_law(exp, loops, model, reference, t_end: float):
+    """The law of a resolved request (its gains in the mode's units) on the controller's model."""
+    Kp = np.array([lp.Kp for lp in loops])
+    Kd = np.array([lp.Kd for lp in loops])
+    if exp.controller == "pid":
+        return PID(exp.period, Kp=Kp, Ki=np.array([lp.Ki for lp in loops]), Kd=Kd, derivative="measurement")
+    fb = PDTacho(exp.period, Kp=Kp, Kd=Kd)
+    if exp.controller == "pd":
+        return fb
+    xi2 = xi2_source(exp, model, reference, t_end) if exp.controller == "computed-torque" else None
+    if exp.mode == "torque":
+        return LinkFeedforward(fb, model, xi2)
+    return Feedforward(fb, model) if xi2 is None else ComputedTorque(fb, model, xi2)

@@ -1,0 +1,101 @@
+"""joint-track behind the experiment protocol (app.experiments.base): analyse, simulation,
+from_lesson, values_of, the quantities.
+
+analyse() resolves the request only, with no linear analysis: the loop that runs is the coupled
+nonlinear arm following a motion (the coupling, Coriolis and gravity torques along q*(t) and any
+mismatch between the model and the arm), which no single-joint transfer function describes.
+Its numbers come from the simulation.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.experiments.base import Quantity
+from app.experiments.joint_track.design import JointLoop, resolve
+from app.experiments.joint_track.simulate import run_job
+from app.experiments.joint_track.spec import PARAMS, PER_JOINT, JointTrack
+from app.params import ParamError
+from app.physics.robot import load_robot
+from app.physics.simulator import SimResult
+
+
+@dataclass(frozen=True)
+class Analysis:
+    exp: JointTrack                    # the resolved request (every default filled)
+    loops: tuple[JointLoop, ...]       # the designed loop of each joint
+
+
+@dataclass(frozen=True)
+class Simulation:
+    t: np.ndarray
+    q: np.ndarray
+    metrics: dict
+    result: SimResult
+    us_per_step: float
+
+
+def analyse(exp: JointTrack) -> Analysis:
+    return Analysis(*resolve(exp))
+
+
+def simulation(a: Analysis, *raw) -> Simulation:
+    """The run as the page draws it; raw: run_job's tuple (or its items), or nothing (run here)."""
+    if len(raw) == 1 and isinstance(raw[0], tuple):
+        raw = raw[0]
+    res, m, us = raw if raw else run_job(a.exp, a.loops)
+    return Simulation(res.t, res.q, m, res, us)
+
+
+_FIELDS = {f.name for f in dataclasses.fields(JointTrack)}
+_TEXTS = ("controller", "mode", "motion", "q_from", "q_to")
+
+
+def from_lesson(lesson, values: dict[str, float]) -> JointTrack:
+    """The lesson's request at these slider values (SI): scenario.fixed, then the values."""
+    sc = lesson.scenario
+    params = dict(getattr(sc, "fixed", {}) or {})
+    params.update(values)
+    kw = {}
+    for name, value in params.items():
+        if name in _TEXTS:
+            kw[name] = value
+        elif name in PARAMS:
+            kw[name] = tuple(PARAMS[name].check(float(v)) for v in value) if isinstance(value, (list, tuple)) \
+                else PARAMS[name].check(float(value))
+        else:
+            raise ParamError(f"unknown parameter {name!r}; allowed: {', '.join(PARAMS)}")
+    kw.setdefault("controller", getattr(sc, "controller", "pd"))
+    if getattr(sc, "duration", None):
+        kw.setdefault("duration", sc.duration)
+    if "lut" in kw:
+        kw["lut"] = int(kw["lut"])
+    return JointTrack(robot=load_robot(lesson.robot), **kw)
+
+
+def values_of(a: Analysis) -> dict[str, float]:
+    """The slider-nameable values the analysis ran with (per-joint values: joint 1's)."""
+    out = {}
+    for name in PARAMS:
+        v = getattr(a.exp, name)
+        out[name] = float(v[0] if name in PER_JOINT else v)
+    return out
+
+
+def _sim(key: str, f=max):
+    return lambda a, s: None if s is None or s.metrics.get(key) is None else float(f(s.metrics[key]))
+
+
+QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
+    Quantity("max_error", "largest tracking error |q* − q| of the worst joint", "rad", "sim", _sim("max_error")),
+    Quantity("rms_error", "rms tracking error of the worst joint", "rad", "sim", _sim("rms_error")),
+    Quantity("final_error", "largest |q* − q| at the end of the run", "rad", "sim",
+             _sim("final_error", lambda e: max(abs(x) for x in e))),
+    Quantity("peak_torque", "largest link torque |τ| of any joint", "N·m", "sim", _sim("peak_torque")),
+    Quantity("peak_voltage", "largest armature voltage |v| of any joint (voltage mode)", "V", "sim",
+             _sim("peak_voltage")),
+    Quantity("us_per_step", "controller cost per control step", "µs", "sim",
+             lambda a, s: None if s is None else float(s.us_per_step)),
+)}

@@ -1,0 +1,101 @@
+"""Simulating a resolved joint-track: the two robots (the simulated one with its payload and
+mass_scale, the controller's nominal model), the motion, the rest the arm starts from, the run
+of the full nonlinear arm, and its tracking metrics (link side, e = q* − q in rad)."""
+from __future__ import annotations
+
+import numpy as np
+
+from app.control import TimedLaw
+from app.experiments.joint_track.design import resolve
+from app.experiments.joint_track.laws import make_law
+from app.experiments.joint_track.spec import JointTrack
+from app.physics.simulator import SimResult, Simulator
+from app.references import Quintic, Sine
+
+
+def robots(exp: JointTrack):
+    """(simulated robot, controller's model): the first carries payload and mass_scale, the
+    second is the robot file's nominal robot (same motors)."""
+    return exp.robot.variant(exp.payload, exp.mass_scale), exp.robot.variant()
+
+
+def motion(exp: JointTrack):
+    """(reference, seconds simulated, end of the planned motion): a quintic runs T_move +
+    duration seconds and ends at T_move; a sine runs `duration` seconds and never ends."""
+    if exp.motion == "sine":
+        return Sine(np.array(exp.q_from), np.array(exp.amplitude), np.array(exp.frequency)), exp.duration, exp.duration
+    return Quintic(np.array(exp.q_from), np.array(exp.q_to), T=exp.T_move), exp.T_move + exp.duration, exp.T_move
+
+
+def rest_state(exp: JointTrack, loops, plant, model):
+    """Where the arm rests under its loop while q* = q_from holds, before the motion: (q, i, the
+    PID's integral term or None), or None when no such rest is found (the arm then starts at
+    q_from with no current).
+
+    At rest the drive delivers the simulated robot's gravity g(q) at the link. The law gives
+    Kp(θ* − θ) + (its feedforward at rest: xi2 = (R/K_m) r ĝ(q*) of the MODEL for computed torque,
+    nothing for pd and feedforward), so q = q* − (r/Kp)((R r/K_m) g(q) − xi) in volts (r = 1,
+    R r/K_m = 1 in torque mode), solved by fixed-point iteration. A PID's integrator carries the
+    whole holding command: the arm rests at q* exactly."""
+    q0 = np.array(exp.q_from)
+    acts = plant.actuators
+    volts = exp.mode == "voltage"
+    r = np.array([a.r for a in acts]) if volts else np.ones(len(acts))
+    hold = np.array([a.R * a.r / a.Km for a in acts]) if volts else np.ones(len(acts))   # link N·m → command
+    to_i = np.array([a.r / a.Km for a in acts])                                          # link N·m → A
+    if exp.controller == "pid" and all(lp.Ki > 0 for lp in loops):
+        g = plant.gravity(q0)
+        return q0, to_i * g, hold * g
+    Kp = np.array([lp.Kp for lp in loops])
+    if np.any(Kp <= 0):
+        return None
+    xi = hold * model.gravity(q0) if exp.controller == "computed-torque" else np.zeros_like(q0)
+    q = q0.copy()
+    for _ in range(200):
+        q_new = q0 - r / Kp * (hold * plant.gravity(q) - xi)
+        if np.max(np.abs(q_new - q)) < 1e-13:
+            return q_new, to_i * plant.gravity(q_new), None
+        q = q_new
+    return None
+
+
+def simulate(exp: JointTrack, loops) -> tuple[SimResult, float]:
+    """Run the arm (t = 0 at the start of the motion): (result, controller µs per step)."""
+    plant, model = robots(exp)
+    ref, total, t_end = motion(exp)
+    law = make_law(exp, loops, model, ref, t_end)
+    rest = rest_state(exp, loops, plant, model)
+    q0, i0 = (np.array(exp.q_from), None) if rest is None else rest[:2]
+    if rest is not None and rest[2] is not None:
+        law.integral0 = rest[2]
+    timed = TimedLaw(law)
+    sim = Simulator(plant, mode=exp.mode, dt=exp.dt, coulomb=exp.coulomb)
+    res = sim.run(timed, ref, total, q0=q0, i0=i0)
+    return res, timed.us_per_step
+
+
+def metrics(exp: JointTrack, res: SimResult) -> dict:
+    """Per joint (lists): max |e|, rms e, final e (signed), e = q* − q at the link (rad); peak
+    link torque |τ| (N·m); peak |v| (V, voltage mode); saturation of the drive."""
+    e = res.error
+    sat = res.saturated.any(axis=0)
+    out = {"stable": bool(res.stable), "t_unstable": res.t_unstable,
+           "max_error": np.max(np.abs(e), axis=0).tolist(),
+           "rms_error": np.sqrt(np.mean(e**2, axis=0)).tolist(),
+           "final_error": e[-1].tolist(),
+           "peak_torque": np.max(np.abs(res.tau), axis=0).tolist()}
+    if exp.mode == "voltage":
+        out["peak_voltage"] = np.max(np.abs(res.v), axis=0).tolist()
+    out["saturated"] = bool(sat.any())
+    out["saturated_joints"] = [k + 1 for k in np.flatnonzero(sat)]
+    out["worst_max_error"] = max(out["max_error"])
+    return out
+
+
+def run_job(exp: JointTrack, extra=None) -> tuple[SimResult, dict, float]:
+    """One simulation: (result, metrics, controller µs per step). extra: the loops of an already
+    resolved request (None: resolve here). A plain function of picklable arguments."""
+    if extra is None:
+        exp, extra = resolve(exp)
+    res, us = simulate(exp, tuple(extra))
+    return res, metrics(exp, res), us

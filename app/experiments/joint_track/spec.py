@@ -1,0 +1,69 @@
+"""joint-track, the experiment of chapter I.3: the whole arm follows a joint-space motion (a
+quintic from one pose to another in T_move, or a sinusoid per joint), every joint under its own
+controller, in voltage mode (DC motors through the gears; gains motor side in V/rad, V·s/rad,
+V/(rad·s)) or torque mode (ideal joint torques; gains at the link in N·m/rad, N·m·s/rad,
+N·m/(rad·s)).
+
+Model mismatch: the SIMULATED robot carries an unmodelled payload (kg, a point mass at the end
+effector) and a scale on its link masses and inertias (mass_scale); the CONTROLLER's model (the
+gains' J_eff, xi1, xi2) is always the robot file's nominal robot.
+
+This module: what the experiment accepts and the request itself, JointTrack.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from app.params import ParamSpec
+from app.physics.robot import Robot, load_robot
+
+CONTROLLERS = ("pd", "pid", "feedforward", "computed-torque")
+MOTIONS = ("quintic", "sine")
+MODES = ("voltage", "torque")
+PER_JOINT = ("Kp", "Kd", "Ki", "amplitude", "frequency")   # one value, or one per joint
+
+PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
+    ParamSpec("Kp", 0.0, 1e5, "V/rad | N·m/rad", "proportional gain (voltage: motor side; torque: link)"),
+    ParamSpec("Kd", 0.0, 1e4, "V·s/rad | N·m·s/rad", "tachometer gain on the measured velocity"),
+    ParamSpec("Ki", 0.0, 1e7, "V/(rad·s) | N·m/(rad·s)", "integral gain, pid only"),
+    ParamSpec("T_move", 0.05, 20.0, "s", "duration of the quintic move"),
+    ParamSpec("amplitude", -3.0, 3.0, "rad", "sine amplitude at the link, motion=sine"),
+    ParamSpec("frequency", 0.01, 20.0, "Hz", "sine frequency, motion=sine"),
+    ParamSpec("payload", 0.0, 50.0, "kg", "unmodelled point mass at the end effector (simulated robot only)"),
+    ParamSpec("mass_scale", 0.1, 10.0, "", "scale on the simulated robot's link masses and inertias"),
+    ParamSpec("lut", 0.0, 100000.0, "", "computed torque: xi2 from a table of this many points (0 = online)"),
+    ParamSpec("gravity_only", 0.0, 1.0, "", "computed torque: xi2 = gravity only (0 = off, 1 = on)"),
+    ParamSpec("period", 1e-4, 0.05, "s", "controller sampling period"),
+    ParamSpec("dt", 1e-5, 0.01, "s", "simulation time step"),
+    ParamSpec("coulomb", 0.0, 1.0, "", "scale of the Coulomb friction (0 = off, 1 = the robot file's)"),
+)}
+
+Floats = tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class JointTrack:
+    robot: Robot                       # the robot file's robot: the controller's model
+    controller: str = "pd"
+    mode: str = "voltage"
+    motion: str = "quintic"
+    q_from: str | Floats | None = None  # a pose name or joint values (rad); None: the home pose
+    q_to: str | Floats | None = None    # None: the default target pose (quintic only)
+    duration: float = 1.0              # quintic: seconds after the move ends; sine: in total
+    Kp: float | Floats | None = None   # None: the default rule per joint (see design)
+    Kd: float | Floats | None = None
+    Ki: float | Floats | None = None
+    T_move: float = 1.0
+    amplitude: float | Floats = 0.2
+    frequency: float | Floats = 0.5
+    payload: float = 0.0
+    mass_scale: float = 1.0
+    lut: int = 0
+    gravity_only: float = 0.0
+    period: float = 1e-3
+    dt: float = 1e-3
+    coulomb: float = 1.0
+
+
+def load(robot: str, **kw) -> JointTrack:
+    return JointTrack(robot=load_robot(robot), **kw)
