@@ -85,9 +85,10 @@ def cold() -> None:
     """Forget every cached result (loci, loop algebra, simulations): each configuration, and
     the baseline, starts cold."""
     from app.analysis.joint_loop import clear_caches
+    from app.experiments.joint_step import analysis as js_analysis
     from app.page import variants
 
-    joint_step._locus.cache_clear()
+    js_analysis._locus.cache_clear()
     clear_caches()
     variants.RESULTS.clear()
 
