@@ -10,7 +10,7 @@ protocol, so the same numbers appear everywhere. A type declares
   describes the loop that runs (an analysis object with `.exp`, the resolved request);
 - `run_job(request, extra)`: one simulation of the full nonlinear robot, a plain function of
   picklable arguments (the page's worker processes run it), and `simulation(analysis, raw)`: its
-  result as the page draws it (`.t`, `.q`, `.metrics`);
+  result as the page draws it (`.t`, `.q`, `.metrics`), called as `simulation(analysis, *raw)`;
 - `quantities`: the named numbers of an analysis and its simulation (exercise checks, readouts);
 - `values_of(analysis)`: the slider-nameable values an analysis ran with (every default filled);
 - `cli`: `armlab run NAME`'s options (`add_arguments(parser)`), the run (`run(args)` → the JSON
@@ -22,7 +22,7 @@ batches them with its own run (app.page.variants).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Callable, Mapping, Protocol
+from typing import Any, Callable, Mapping
 
 from app.params import ParamSpec
 
@@ -40,22 +40,20 @@ class Quantity:
     get: Callable[[Any, Any], float | None]
 
 
-class ExperimentType(Protocol):
+@dataclass(frozen=True)
+class ExperimentType:
+    """One experiment type: what it accepts and the functions that compute it (see above)."""
+
     name: str
     request_type: type
     params: Mapping[str, ParamSpec]
     controllers: tuple[str, ...]
     references: tuple[str, ...]
-    choices: Mapping[str, tuple[str, ...]]
+    choices: Mapping[str, tuple[str, ...]]    # text-valued fields a lesson may offer as a dropdown
     quantities: Mapping[str, Quantity]
-    cli: Any
-
-    def from_lesson(self, lesson, values: dict[str, float]) -> Any: ...
-
-    def analyse(self, request) -> Any: ...
-
-    def run_job(self, request, extra=None) -> Any: ...
-
-    def simulation(self, analysis, raw) -> Any: ...
-
-    def values_of(self, analysis) -> dict[str, float]: ...
+    from_lesson: Callable[[Any, dict[str, float]], Any]
+    analyse: Callable[[Any], Any]
+    run_job: Callable[..., tuple]              # (request, extra=None) → raw, picklable
+    simulation: Callable[..., Any]             # (analysis, *raw) → the run as the page draws it
+    values_of: Callable[[Any], dict[str, float]]
+    cli: Any                                   # module: HELP, add_arguments, run, summary

@@ -15,6 +15,7 @@ TYPE is this experiment behind the protocol of app.experiments.base.
 """
 from __future__ import annotations
 
+from app.experiments.base import ExperimentType
 from app.experiments.joint_step import cli
 from app.experiments.joint_step.analysis import (Analysis, JEff, Simulation, analyse, eps_vel, j_eff_range,
                                                  ramp_load, simulate_analysis, simulation)
@@ -29,24 +30,10 @@ from app.experiments.joint_step.spec import (ACTUATOR_FIELDS, ANTIWINDUP, CONTRO
                                              STATE_SPACE, JointStep, load)
 
 
-class _JointStepType:
-    name = "joint-step"
-    request_type = JointStep
-    params = JOINT_STEP_PARAMS
-    controllers = tuple(CONTROLLERS)
-    references = REFERENCES
-    choices = {"antiwindup": ANTIWINDUP}         # text-valued fields a lesson may offer as a dropdown
-    quantities = QUANTITIES
-
-    from_lesson = staticmethod(from_lesson)
-    analyse = staticmethod(analyse)
-    run_job = staticmethod(run_job)
-    simulation = staticmethod(simulation)
-    values_of = staticmethod(values_of)
-    cli = cli                                      # `armlab run joint-step`: options, run, summary
-
-
-TYPE = _JointStepType()
+TYPE = ExperimentType(
+    name="joint-step", request_type=JointStep, params=JOINT_STEP_PARAMS, controllers=tuple(CONTROLLERS),
+    references=REFERENCES, choices={"antiwindup": ANTIWINDUP}, quantities=QUANTITIES, from_lesson=from_lesson,
+    analyse=analyse, run_job=run_job, simulation=simulation, values_of=values_of, cli=cli)
 
 __all__ = [
     "TYPE", "Analysis", "JEff", "Simulation", "analyse", "eps_vel", "j_eff_range", "ramp_load", "simulate_analysis",

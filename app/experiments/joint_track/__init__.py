@@ -14,6 +14,7 @@ TYPE is this experiment behind the protocol of app.experiments.base.
 """
 from __future__ import annotations
 
+from app.experiments.base import ExperimentType
 from app.experiments.joint_track import cli
 from app.experiments.joint_track.design import JointLoop, resolve
 from app.experiments.joint_track.laws import LinkFeedforward, make_law
@@ -23,24 +24,10 @@ from app.experiments.joint_track.simulate import metrics, motion, rest_state, ro
 from app.experiments.joint_track.spec import CONTROLLERS, MODES, MOTIONS, PARAMS, JointTrack, load
 
 
-class _JointTrackType:
-    name = "joint-track"
-    request_type = JointTrack
-    params = PARAMS
-    controllers = CONTROLLERS
-    references = MOTIONS
-    choices = {"mode": MODES, "motion": MOTIONS}
-    quantities = QUANTITIES
-
-    from_lesson = staticmethod(from_lesson)
-    analyse = staticmethod(analyse)
-    run_job = staticmethod(run_job)
-    simulation = staticmethod(simulation)
-    values_of = staticmethod(values_of)
-    cli = cli
-
-
-TYPE = _JointTrackType()
+TYPE = ExperimentType(
+    name="joint-track", request_type=JointTrack, params=PARAMS, controllers=CONTROLLERS, references=MOTIONS,
+    choices={"mode": MODES, "motion": MOTIONS}, quantities=QUANTITIES, from_lesson=from_lesson, analyse=analyse,
+    run_job=run_job, simulation=simulation, values_of=values_of, cli=cli)
 
 __all__ = ["TYPE", "JointLoop", "resolve", "LinkFeedforward", "make_law", "QUANTITIES", "Analysis", "Simulation",
            "analyse", "from_lesson", "simulation", "values_of", "metrics", "motion", "rest_state", "robots",
