@@ -72,7 +72,7 @@ def exercises(lesson: Lesson, states) -> list[tuple[str, bool]]:
     for st in states:
         shown = fmt(st.value, unit=st.unit)
         if st.missing:
-            need = ", ".join(f"{lesson.slider(n).symbol} = {fmt(dict(lesson.exercises[st.number - 1].given)[n] / lesson.slider(n).scale)}"
+            need = ", ".join(f"{lesson.slider(n).symbol} = {fmt(st.given[n] / lesson.slider(n).scale)}"
                              for n in st.missing)
             state = f"○ First set {need}."
         elif st.waiting:

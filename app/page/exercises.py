@@ -16,6 +16,7 @@ class ExerciseState:
     label: str
     unit: str
     value: float | None
+    given: dict[str, float]          # the values the exercise holds (slider name → SI value)
     missing: tuple[str, ...]         # given values the sliders do not hold (slider names)
     waiting: bool                    # a simulated quantity while the simulation is not ready
     passed: bool
@@ -39,6 +40,6 @@ def evaluate(lesson, a, s, values: dict[str, float]) -> list[ExerciseState]:
         value = q.get(a, s)
         waiting = q.kind == "sim" and s is None
         passed = not missing and not waiting and ex.check.passes(value)
-        out.append(ExerciseState(i, ex.question, q.label, q.unit, value, missing, waiting, passed,
+        out.append(ExerciseState(i, ex.question, q.label, q.unit, value, dict(ex.given), missing, waiting, passed,
                                  ex.check.describe()))
     return out
