@@ -178,11 +178,11 @@ def metrics(exp: JointStep, res: SimResult, q_before: float) -> dict:
     if exp.reference == "ramp":  # a ramp has an error, not an overshoot or a settling time
         out.update(final_error=float(res.motor_error[-1, k]), overshoot_pct=None, settling_time=None, rise_time=None)
         return out
-    y = th - q_before / r
     out["final_error"] = float(res.motor_error[-1, k])
     if exp.step == 0:        # the joint is not stepped (another joint moves): no step metrics
         out.update(overshoot_pct=None, settling_time=None, rise_time=None)
         return out
+    y = th - q_before / r
     info = ct.step_info(y, T=res.t[after], yfinal=y[-1])
     out["overshoot_pct"] = float(info["Overshoot"])
     out["settling_time"] = float(info["SettlingTime"])
