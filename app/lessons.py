@@ -54,7 +54,7 @@ _LESSON_KEYS = {"id": True, "chapter": True, "title": True, "robot": True, "scen
                 "sliders": True, "views": True, "exercises": False, "choices": False,
                 "actions": False, "hold": False}
 _SCENARIO_KEYS = {"experiment": True, "joint": True, "controller": True, "duration": False, "fixed": False,
-                  "reference": False, "target_pose": False}
+                  "reference": False, "target_pose": False, "start_pose": False, "joints": False}
 _SLIDER_KEYS = {"name": True, "symbol": True, "unit": True, "min": True, "max": True, "step": True,
                 "initial": True, "group": False, "scale": False}
 _CHOICE_KEYS = {"name": True, "label": True, "options": True, "initial": True, "group": False}
@@ -137,7 +137,7 @@ class Exercise:
 
     question: str
     check: Check
-    given: tuple[tuple[str, float], ...] = ()
+    given: tuple[tuple[str, float | str], ...] = ()   # slider values (SI) and choices' texts
 
 
 @dataclass(frozen=True)
@@ -147,8 +147,14 @@ class Scenario:
     controller: str
     duration: float = 1.0
     fixed: tuple[tuple[str, float], ...] = ()
-    reference: str = "step"     # app.experiments.REFERENCES; "pose": every joint to target_pose
-    target_pose: str | None = None
+    reference: str = "step"     # the experiment's references (joint-step: "pose", every joint to target_pose)
+    target_pose: str | tuple[float, ...] | None = None   # a pose name (joint-track: or joint values, rad)
+    start_pose: str | tuple[float, ...] | None = None    # joint-track: where the motion starts
+    joints: tuple[int, ...] = ()                         # the joints the plots show (1-based; () = joint)
+
+    @property
+    def shown_joints(self) -> tuple[int, ...]:
+        return self.joints or (self.joint,)
 
 
 @dataclass(frozen=True)
@@ -394,16 +400,49 @@ def _scenario(doc: _Doc, raw: Any, robot_name: str) -> Scenario:
     pairs = []
     for name, value in fixed.items():
         path = f"scenario.fixed.{name}"
+        if name in doc.etype.choices:
+            if value not in doc.etype.choices[name]:
+                raise doc.error(path, f"{value!r} is not a value of {name} "
+                                      f"(allowed: {', '.join(doc.etype.choices[name])})")
+            pairs.append((name, value))
+            continue
         _param(doc, name, path)
         pairs.append((name, _in_spec(doc, name, _number(doc, value, path), path)))
-    reference, pose = s.get("reference", "step"), s.get("target_pose")
+    reference = s.get("reference", doc.etype.references[0])
     if reference not in doc.etype.references:
         raise doc.error("scenario.reference", f"unknown reference {reference!r} "
                                               f"(allowed: {', '.join(doc.etype.references)})")
-    if (reference == "pose") != (pose is not None) or (pose is not None and pose not in robot.poses):
-        raise doc.error("scenario.target_pose", f"reference 'pose' needs target_pose, one of the poses of "
-                                                f"{robot.name}: {', '.join(robot.poses)} (and only it); got {pose!r}")
-    return Scenario(s["experiment"], joint, s["controller"], duration, tuple(pairs), reference, pose)
+    pose = s.get("target_pose")
+    if doc.etype.name == "joint-step":
+        if s.get("start_pose") is not None:
+            raise doc.error("scenario.start_pose", "joint-step starts at the robot's home pose")
+        if (reference == "pose") != (pose is not None) or (pose is not None and pose not in robot.poses):
+            raise doc.error("scenario.target_pose", f"reference 'pose' needs target_pose, one of the poses of "
+                                                    f"{robot.name}: {', '.join(robot.poses)} (and only it); got {pose!r}")
+    else:
+        pose = _pose(doc, pose, "scenario.target_pose", robot)
+    start = _pose(doc, s.get("start_pose"), "scenario.start_pose", robot)
+    joints = s.get("joints") or []
+    if not isinstance(joints, list) or any(isinstance(j, bool) or not isinstance(j, int) or not 1 <= j <= robot.nq
+                                           for j in joints) or len(set(joints)) != len(joints):
+        raise doc.error("scenario.joints", f"must be a list of distinct joint numbers 1 … {robot.nq}, got {joints!r}")
+    return Scenario(s["experiment"], joint, s["controller"], duration, tuple(pairs), reference, pose, start,
+                    tuple(joints))
+
+
+def _pose(doc: _Doc, value: Any, path: str, robot) -> str | tuple[float, ...] | None:
+    """A pose of a scenario: a pose name of the robot file, or nq joint values within the limits."""
+    if value is None or (isinstance(value, str) and value in robot.poses):
+        return value
+    if isinstance(value, list) and len(value) == robot.nq:
+        q = tuple(_number(doc, x, f"{path}[{k}]") for k, x in enumerate(value))
+        for k, x in enumerate(q):
+            if not robot.q_lower[k] - 1e-6 <= x <= robot.q_upper[k] + 1e-6:
+                raise doc.error(f"{path}[{k}]", f"joint {k + 1} = {x:g} rad is beyond its limits "
+                                                f"{robot.q_lower[k]:g} … {robot.q_upper[k]:g} rad")
+        return q
+    raise doc.error(path, f"must be a pose of {robot.name} ({', '.join(robot.poses)}) or a list of "
+                          f"{robot.nq} joint values in rad, got {value!r}")
 
 
 def _slider(doc: _Doc, raw: Any, i: int) -> Slider:
@@ -450,7 +489,7 @@ def _choice(doc: _Doc, raw: Any, i: int) -> Choice:
     return Choice(name, _text(doc, c["label"], f"{path}.label"), tuple(options), c["initial"], group)
 
 
-def _exercise(doc: _Doc, raw: Any, i: int, sliders: dict[str, Slider]) -> Exercise:
+def _exercise(doc: _Doc, raw: Any, i: int, sliders: dict[str, Slider], choices: dict[str, Choice]) -> Exercise:
     path = f"exercises[{i}]"
     e = _keys(doc, raw, path, _EXERCISE_KEYS)
     question = _math(doc, _text(doc, e["question"], f"{path}.question"), f"{path}.question")
@@ -475,6 +514,12 @@ def _exercise(doc: _Doc, raw: Any, i: int, sliders: dict[str, Slider]) -> Exerci
     pairs = []
     for name, value in given.items():
         gpath = f"{path}.given.{name}"
+        if name in choices:
+            if value not in choices[name].options:
+                raise doc.error(gpath, f"{value!r} is not an option of the choice {name!r} "
+                                       f"({', '.join(choices[name].options)})")
+            pairs.append((name, value))
+            continue
         if name not in sliders:
             raise doc.error(gpath, f"no slider {name!r} in this lesson (sliders: {', '.join(sliders)})")
         v = _number(doc, value, gpath)
@@ -574,7 +619,7 @@ def load_lesson(path: Path) -> Lesson:
     if not isinstance(raw_ex, list):
         raise doc.error("exercises", "must be a list")
     by_name = {s.name: s for s in sliders}
-    exercises = tuple(_exercise(doc, e, i, by_name) for i, e in enumerate(raw_ex))
+    exercises = tuple(_exercise(doc, e, i, by_name, {c.name: c for c in choices}) for i, e in enumerate(raw_ex))
     if exercises and "exercise" not in views:
         raise doc.error("views", "the lesson has exercises: add the view 'exercise'")
 

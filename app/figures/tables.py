@@ -65,6 +65,14 @@ def j_eff_note(a: Analysis, scale: float = 1.0, unit: str = "kg·m²") -> str:
             f"(mean {fmt(j.mean / scale)}) {unit}; 1/r = {fmt(1 / a.actuator.r)}.")
 
 
+def _given(lesson: Lesson, name: str, value) -> str:
+    """"K_p = 40" for a slider, "Controller: pd" for a choice."""
+    if isinstance(value, str):
+        label = next((c.label for c in lesson.choices if c.name == name), name)
+        return f"{label}: {value}"
+    return f"{lesson.slider(name).symbol} = {fmt(value / lesson.slider(name).scale)}"
+
+
 def exercises(lesson: Lesson, states) -> list[tuple[str, bool]]:
     """Per exercise (app.page.exercises.evaluate's states): Markdown — the question and where
     the current run stands — and whether the run meets it."""
@@ -72,8 +80,7 @@ def exercises(lesson: Lesson, states) -> list[tuple[str, bool]]:
     for st in states:
         shown = fmt(st.value, unit=st.unit)
         if st.missing:
-            need = ", ".join(f"{lesson.slider(n).symbol} = {fmt(st.given[n] / lesson.slider(n).scale)}"
-                             for n in st.missing)
+            need = ", ".join(_given(lesson, n, st.given[n]) for n in st.missing)
             state = f"○ First set {need}."
         elif st.waiting:
             state = "… waiting for the simulation"

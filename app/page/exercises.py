@@ -16,18 +16,24 @@ class ExerciseState:
     label: str
     unit: str
     value: float | None
-    given: dict[str, float]          # the values the exercise holds (slider name → SI value)
+    given: dict[str, float | str]    # the values the exercise holds (slider name → SI value, choice → text)
     missing: tuple[str, ...]         # given values the sliders do not hold (slider names)
     waiting: bool                    # a simulated quantity while the simulation is not ready
     passed: bool
     wanted: str                      # the check in words ("= 1 ± 0.02", "≤ 0.05")
 
 
-def given_unmet(lesson, given: tuple[tuple[str, float], ...], values: dict[str, float]) -> list[str]:
-    """Names of the exercise's held values that the sliders do not hold (within half a step)."""
-    return [name for name, v in given
-            if abs(values.get(name, math.nan) - v) > 0.5 * lesson.slider(name).step + 1e-12 or
-            math.isnan(values.get(name, math.nan))]
+def given_unmet(lesson, given: tuple[tuple[str, float | str], ...], values: dict) -> list[str]:
+    """Names of the exercise's held values that the sliders (within half a step) or the choices
+    (the same text) do not hold."""
+    def unmet(name, v) -> bool:
+        have = values.get(name)
+        if isinstance(v, str):
+            return have != v
+        if not isinstance(have, (int, float)) or math.isnan(have):
+            return True
+        return abs(have - v) > 0.5 * lesson.slider(name).step + 1e-12
+    return [name for name, v in given if unmet(name, v)]
 
 
 def evaluate(lesson, a, s, values: dict[str, float]) -> list[ExerciseState]:

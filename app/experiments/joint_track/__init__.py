@@ -26,7 +26,7 @@ from app.experiments.joint_track.spec import CONTROLLERS, MODES, MOTIONS, PARAMS
 
 TYPE = ExperimentType(
     name="joint-track", request_type=JointTrack, params=PARAMS, controllers=CONTROLLERS, references=MOTIONS,
-    choices={"mode": MODES, "motion": MOTIONS}, quantities=QUANTITIES, from_lesson=from_lesson, analyse=analyse,
+    choices={"controller": CONTROLLERS, "mode": MODES, "motion": MOTIONS}, quantities=QUANTITIES, from_lesson=from_lesson, analyse=analyse,
     run_job=run_job, simulation=simulation, values_of=values_of, cli=cli)
 
 __all__ = ["TYPE", "JointLoop", "resolve", "LinkFeedforward", "make_law", "QUANTITIES", "Analysis", "Simulation",

@@ -83,6 +83,8 @@ def run(args: argparse.Namespace) -> dict:
     exp = load(args.robot, controller=args.controller, mode=args.mode, motion=args.motion,
                q_from=_pose_arg(args.q_from), q_to=_pose_arg(args.q_to), duration=args.duration, **values)
     exp, loops = resolve(exp)
+    if (exp.lut or exp.gravity_only) and exp.controller != "computed-torque":
+        raise ParamError("lut and gravity_only belong to the computed-torque controller")
     _, m, us = run_job(exp, loops)
     params = {"robot": exp.robot.name, "controller": exp.controller, "mode": exp.mode, "motion": exp.motion,
               "controller_model": "the robot file's nominal robot", "q_from": list(exp.q_from),
@@ -90,7 +92,7 @@ def run(args: argparse.Namespace) -> dict:
               "Kp": list(exp.Kp), "Kd": list(exp.Kd), "Ki": list(exp.Ki),
               "J_eff": [lp.J_eff for lp in loops], "B_eff": [lp.B_eff for lp in loops], "r": [lp.r for lp in loops],
               "duration": exp.duration, "simulated": exp.duration + (exp.T_move if exp.motion == "quintic" else 0.0)}
-    for name in ("T_move", "payload", "mass_scale", "lut", "gravity_only", "period", "dt", "coulomb"):
+    for name in ("T_move", "payload", "mass_scale", "lut", "gravity_only", "ff_j_scale", "period", "dt", "coulomb"):
         params[name] = getattr(exp, name)
     if exp.motion == "sine":
         params.update(amplitude=list(exp.amplitude), frequency=list(exp.frequency))

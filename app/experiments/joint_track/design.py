@@ -89,7 +89,7 @@ def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
     _choice("mode", exp.mode, MODES)
     _choice("motion", exp.motion, MOTIONS)
     robot, n = exp.robot, exp.robot.nq
-    for name in ("T_move", "payload", "mass_scale", "lut", "gravity_only", "period", "dt", "coulomb"):
+    for name in ("T_move", "payload", "mass_scale", "lut", "gravity_only", "ff_j_scale", "period", "dt", "coulomb"):
         PARAMS[name].check(float(getattr(exp, name)))
     if exp.lut != int(exp.lut) or exp.lut == 1:
         raise ParamError(f"lut = {exp.lut:g} must be 0 (online) or a whole number of table points >= 2")
@@ -97,8 +97,6 @@ def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
         raise ParamError(f"gravity_only = {exp.gravity_only:g}: allowed 0 or 1")
     if exp.Ki is not None and exp.controller != "pid" and np.any(np.asarray(exp.Ki, float) != 0):
         raise ParamError("Ki belongs to the pid controller; allowed for " + exp.controller + ": Kp, Kd")
-    if (exp.lut or exp.gravity_only) and exp.controller != "computed-torque":
-        raise ParamError("lut and gravity_only belong to the computed-torque controller")
     if not 0 < exp.duration <= 60:
         raise ParamError(f"duration = {exp.duration:g} s is out of range: allowed 0 … 60 s")
     m = round(exp.period / exp.dt)

@@ -27,7 +27,7 @@ class LinkFeedforward(SampleController):
     """τ = u_fb + τ_ff at the link (torque mode); see the module docstring. xi2: an
     app.control.inverse_dynamics source, or None for the decoupled feedforward alone."""
 
-    def __init__(self, feedback: PDTacho, model, xi2=None) -> None:
+    def __init__(self, feedback: PDTacho, model, xi2=None, j_scale: float = 1.0) -> None:
         super().__init__(feedback.period)
         self.feedback, self.source = feedback, xi2
         acts = model.actuators
@@ -36,7 +36,7 @@ class LinkFeedforward(SampleController):
         if xi2 is not None and xi2.includes_inertia:
             self.j_link = np.array([a.Jm for a in acts]) / r**2
         else:
-            self.j_link = resolve_j_eff(model, "mean") / r**2
+            self.j_link = j_scale * resolve_j_eff(model, "mean") / r**2
         self.tau_ff = np.zeros(r.size)
 
     def reset(self, n: int, e0=None) -> None:
@@ -76,5 +76,6 @@ def make_law(exp, loops, model, reference, t_end: float):
         return fb
     xi2 = xi2_source(exp, model, reference, t_end) if exp.controller == "computed-torque" else None
     if exp.mode == "torque":
-        return LinkFeedforward(fb, model, xi2)
-    return Feedforward(fb, model) if xi2 is None else ComputedTorque(fb, model, xi2)
+        return LinkFeedforward(fb, model, xi2, exp.ff_j_scale)
+    j_eff = exp.ff_j_scale * resolve_j_eff(model, "mean")
+    return Feedforward(fb, model, j_eff) if xi2 is None else ComputedTorque(fb, model, xi2, j_eff)

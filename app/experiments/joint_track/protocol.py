@@ -14,7 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.experiments.base import Quantity
+from app.control.computed_torque import resolve_j_eff
 from app.experiments.joint_track.design import JointLoop, resolve
+from app.experiments.joint_track.parts import table_errors
 from app.experiments.joint_track.simulate import run_job
 from app.experiments.joint_track.spec import PARAMS, PER_JOINT, JointTrack
 from app.params import ParamError
@@ -26,6 +28,17 @@ from app.physics.simulator import SimResult
 class Analysis:
     exp: JointTrack                    # the resolved request (every default filled)
     loops: tuple[JointLoop, ...]       # the designed loop of each joint
+
+    @property
+    def j_eff_mean(self) -> np.ndarray:
+        """The constant J_eff of each joint that feedforward ξ₁ scales (mean over the joint
+        ranges of J_m + r² d_kk(q)), kg·m² motor side."""
+        return resolve_j_eff(self.exp.robot, "mean")
+
+    @property
+    def j_eff_start(self) -> np.ndarray:
+        """J_m + r² d_kk(q) of each joint at the start pose, kg·m² motor side."""
+        return np.array([self.exp.robot.j_eff(k, np.array(self.exp.q_from)) for k in range(self.exp.robot.nq)])
 
 
 @dataclass(frozen=True)
@@ -51,6 +64,7 @@ def simulation(a: Analysis, *raw) -> Simulation:
 
 _FIELDS = {f.name for f in dataclasses.fields(JointTrack)}
 _TEXTS = ("controller", "mode", "motion", "q_from", "q_to")
+_SCENARIO_POSES = {"start_pose": "q_from", "target_pose": "q_to"}
 
 
 def from_lesson(lesson, values: dict[str, float]) -> JointTrack:
@@ -68,11 +82,20 @@ def from_lesson(lesson, values: dict[str, float]) -> JointTrack:
         else:
             raise ParamError(f"unknown parameter {name!r}; allowed: {', '.join(PARAMS)}")
     kw.setdefault("controller", getattr(sc, "controller", "pd"))
+    kw.setdefault("motion", getattr(sc, "reference", "quintic"))
+    for field, name in _SCENARIO_POSES.items():
+        if getattr(sc, field, None) is not None:
+            kw.setdefault(name, sc_pose(getattr(sc, field)))
     if getattr(sc, "duration", None):
         kw.setdefault("duration", sc.duration)
     if "lut" in kw:
         kw["lut"] = int(kw["lut"])
     return JointTrack(robot=load_robot(lesson.robot), **kw)
+
+
+def sc_pose(value):
+    """A scenario's pose: a pose name, or joint values."""
+    return value if isinstance(value, str) else tuple(float(x) for x in value)
 
 
 def values_of(a: Analysis) -> dict[str, float]:
@@ -81,6 +104,7 @@ def values_of(a: Analysis) -> dict[str, float]:
     for name in PARAMS:
         v = getattr(a.exp, name)
         out[name] = float(v[0] if name in PER_JOINT else v)
+    out.update(controller=a.exp.controller, mode=a.exp.mode, motion=a.exp.motion)
     return out
 
 
@@ -88,7 +112,32 @@ def _sim(key: str, f=max):
     return lambda a, s: None if s is None or s.metrics.get(key) is None else float(f(s.metrics[key]))
 
 
-QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
+def _joint(key: str, k: int, f=float):
+    def get(a, s):
+        if s is None or s.metrics.get(key) is None or k >= len(s.metrics[key]):
+            return None
+        return f(s.metrics[key][k])
+    return get
+
+
+def _table_error(a, s) -> float | None:
+    """The table's worst miss of Newton–Euler along the motion, N·m (None: no table runs)."""
+    exp = a.exp
+    if exp.controller != "computed-torque" or not exp.lut or exp.gravity_only:
+        return None
+    return float(table_errors(exp, (exp.lut,)).worst[0])
+
+
+PER_JOINT_QUANTITIES = tuple(q for k in range(6) for q in (
+    Quantity(f"max_error_j{k + 1}", f"largest tracking error |q* − q| of joint {k + 1}", "rad", "sim",
+             _joint("max_error", k)),
+    Quantity(f"final_error_j{k + 1}", f"|q* − q| of joint {k + 1} at the end of the run", "rad", "sim",
+             _joint("final_error", k, lambda e: abs(float(e)))),
+))
+
+QUANTITIES: dict[str, Quantity] = {q.name: q for q in PER_JOINT_QUANTITIES + (
+    Quantity("table_error", "largest error of the table's ξ₂ torque against Newton–Euler", "N·m", "linear",
+             _table_error),
     Quantity("max_error", "largest tracking error |q* − q| of the worst joint", "rad", "sim", _sim("max_error")),
     Quantity("rms_error", "rms tracking error of the worst joint", "rad", "sim", _sim("rms_error")),
     Quantity("final_error", "largest |q* − q| at the end of the run", "rad", "sim",

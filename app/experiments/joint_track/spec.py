@@ -33,6 +33,8 @@ PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("mass_scale", 0.1, 10.0, "", "scale on the simulated robot's link masses and inertias"),
     ParamSpec("lut", 0.0, 100000.0, "", "computed torque: xi2 from a table of this many points (0 = online)"),
     ParamSpec("gravity_only", 0.0, 1.0, "", "computed torque: xi2 = gravity only (0 = off, 1 = on)"),
+    ParamSpec("ff_j_scale", 0.0, 5.0, "", "scale on the constant J_eff of feedforward xi1 (1 = the mean over "
+                                          "the joint ranges)"),
     ParamSpec("period", 1e-4, 0.05, "s", "controller sampling period"),
     ParamSpec("dt", 1e-5, 0.01, "s", "simulation time step"),
     ParamSpec("coulomb", 0.0, 1.0, "", "scale of the Coulomb friction (0 = off, 1 = the robot file's)"),
@@ -60,6 +62,7 @@ class JointTrack:
     mass_scale: float = 1.0
     lut: int = 0
     gravity_only: float = 0.0
+    ff_j_scale: float = 1.0
     period: float = 1e-3
     dt: float = 1e-3
     coulomb: float = 1.0

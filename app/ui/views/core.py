@@ -7,7 +7,8 @@ from typing import Callable
 from app.page import exercises
 from app import figures
 from app.ui import scene
-from app.experiments.joint_step import Analysis, Simulation, values_of
+from app.experiments.joint_step import Analysis, Simulation
+from app.experiments.registry import get as experiment_type
 from app.ui.views.base import PlotView, View, ViewContext
 
 
@@ -106,6 +107,7 @@ class ExerciseView(View):
 
     def __init__(self, ctx: ViewContext):
         self.lesson = ctx.lesson
+        self.values_of = experiment_type(ctx.lesson.scenario.experiment).values_of
         with ctx.controls():
             self.folder = ctx.client.gui.add_folder("Exercises")
             with self.folder:
@@ -113,7 +115,7 @@ class ExerciseView(View):
         self.passed: list[bool] = [False] * len(self.mds)
 
     def _show(self, a: Analysis, s: Simulation | None) -> None:
-        results = figures.exercises(self.lesson, exercises.evaluate(self.lesson, a, s, values_of(a)))
+        results = figures.exercises(self.lesson, exercises.evaluate(self.lesson, a, s, self.values_of(a)))
         for md, (text, _) in zip(self.mds, results):
             if md.content != text:
                 md.content = text
