@@ -102,6 +102,8 @@ class LabServer:
             etype = get(lesson.scenario.experiment)
             a = etype.analyse(etype.from_lesson(lesson, lesson.initial_values()))
             s = etype.simulation(a, *etype.run_job(a.exp))
+            if etype.name != "joint-step":
+                continue
             figures.to_json(figures.step_response_spec(a, s))
             for gain in ("Kp", "Kd"):
                 figures.to_json(figures.root_locus_spec(a, gain))

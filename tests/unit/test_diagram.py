@@ -238,8 +238,11 @@ def test_measurement_noise_is_added_to_theta_on_its_way_back():
 
 # --- from the lessons: the structure, and the figure constant under the sliders -----------------
 def test_every_lesson_but_the_motor_one_shows_the_diagram(lessons):
+    """Every joint-step lesson (the diagram draws one joint's loop; joint-track has none yet)."""
     assert "block_diagram" in VIEW_NAMES and "block_diagram" in PLOTS and VIEWS["block_diagram"] is BlockDiagramView
     for le in lessons.values():
+        if le.scenario.experiment != "joint-step":
+            continue
         plots = [v for v in le.views if v in PLOTS]
         if le.id == "actuated-joint":
             assert "block_diagram" not in le.views and "motor_diagram" in le.views

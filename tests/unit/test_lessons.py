@@ -60,10 +60,12 @@ def test_every_lesson_file_loads():
     assert sorted(lessons) == files and len(files) >= 2
     keys = [chapter_key(le.chapter) for le in lessons.values()]
     assert keys == sorted(keys)                               # the course's order
+    from app.experiments.registry import get
+
     for le in lessons.values():
         assert le.label.startswith(le.chapter) and le.title in le.label
         for s in le.sliders:
-            spec = JOINT_STEP_PARAMS[s.name]
+            spec = get(le.scenario.experiment).params[s.name]
             assert spec.lo <= s.min < s.max <= spec.hi and s.min <= s.initial <= s.max
         assert "<math" in le.body and not re.search(r"(?<!\\)\$", le.body)
 
@@ -81,17 +83,18 @@ def test_registries_match_the_ui():
 
 def test_every_lesson_computes_at_its_initial_values():
     from app import figures
-    from app.experiments import joint_step
+    from app.experiments.registry import get
     from app.page import exercises
 
     for le in load_lessons().values():
-        a = joint_step.analyse(joint_step.from_lesson(le, le.initial_values()))
-        s = joint_step.simulate_analysis(a)
-        assert s.metrics["stable"] and a.stable
-        for name in QUANTITIES:
-            value = joint_step.quantity(name, a, s)
+        etype = get(le.scenario.experiment)
+        a = etype.analyse(etype.from_lesson(le, le.initial_values()))
+        s = etype.simulation(a, *etype.run_job(a.exp))
+        assert s.metrics["stable"] and getattr(a, "stable", True)
+        for name, q in etype.quantities.items():
+            value = q.get(a, s)
             assert value is None or value == value          # never NaN
-        states = exercises.evaluate(le, a, s, joint_step.values_of(a))
+        states = exercises.evaluate(le, a, s, etype.values_of(a))
         assert len(figures.exercises(le, states)) == len(le.exercises)
 
 

@@ -7,10 +7,11 @@ from __future__ import annotations
 
 from typing import Callable
 
-from app.ui.views import core, diagram, joint, pd, pid
+from app.ui.views import core, diagram, joint, pd, pid, track
 from app.ui.views.base import PlotView, View, ViewContext
 
-VIEWS: dict[str, Callable[[ViewContext], View]] = {**core.VIEWS, **pid.VIEWS, **pd.VIEWS, **joint.VIEWS, **diagram.VIEWS}
-PLOTS: tuple[str, ...] = core.PLOTS + pid.PLOTS + pd.PLOTS + joint.PLOTS + diagram.PLOTS
+VIEWS: dict[str, Callable[[ViewContext], View]] = {**core.VIEWS, **pid.VIEWS, **pd.VIEWS, **joint.VIEWS, **diagram.VIEWS,
+                                                      **track.VIEWS}
+PLOTS: tuple[str, ...] = core.PLOTS + pid.PLOTS + pd.PLOTS + joint.PLOTS + diagram.PLOTS + track.PLOTS
 
 __all__ = ["VIEWS", "PLOTS", "View", "PlotView", "ViewContext"]

@@ -68,8 +68,9 @@ class ArmView(View):
                                    name=f"armlab-replay-{getattr(ctx.client, 'client_id', '?')}")
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
-        t, theta = s.t, s.theta
-        label = lambda i: f"t = {t[i]:.2f} s · θ − θ*(0⁻) = {theta[i]:.3f} rad"  # noqa: E731
+        t, theta = s.t, getattr(s, "theta", None)
+        label = (lambda i: f"t = {t[i]:.2f} s") if theta is None else \
+            (lambda i: f"t = {t[i]:.2f} s · θ − θ*(0⁻) = {theta[i]:.3f} rad")  # noqa: E731
         self.replay.play(t, s.q, label)
 
     def close(self) -> None:

@@ -1,0 +1,129 @@
+"""The chapter I.3 lessons (feedforward, computed torque) on joint-track: their requests, their
+exercises passed by the understanding they ask for (values computed from the course's formulas)
+and failed otherwise, and the parts of ξ₂ and the table's error against independent computations."""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from app.experiments.registry import get
+from app.experiments.joint_track.parts import PART_NAMES, table_errors, xi2_parts
+from app.lessons import load_lessons
+from app.page.exercises import evaluate
+
+LESSONS = load_lessons()
+TRACK = get("joint-track")
+
+
+def run(lesson_id: str, **changes):
+    """(analysis, simulation, exercise states) of a lesson at its initial values with changes."""
+    lesson = LESSONS[lesson_id]
+    values = {**lesson.initial_values(), **changes}
+    exp = TRACK.from_lesson(lesson, values)
+    a = TRACK.analyse(exp)
+    s = TRACK.simulation(a)
+    return a, s, evaluate(lesson, a, s, TRACK.values_of(a))
+
+
+def test_requests_of_the_lessons():
+    ff = TRACK.from_lesson(LESSONS["feedforward"], LESSONS["feedforward"].initial_values())
+    assert (ff.controller, ff.motion, ff.q_from, ff.q_to, ff.coulomb) == \
+        ("feedforward", "quintic", "qz", (1.5, 0, 0, 0, 0, 0), 0.0)
+    ct = TRACK.from_lesson(LESSONS["computed-torque"], LESSONS["computed-torque"].initial_values())
+    assert (ct.controller, ct.q_from, ct.q_to, ct.lut, ct.coulomb, ct.payload) == \
+        ("computed-torque", "qz", "qs", 0, 1.0, 0.0)
+
+
+def _lag_T(a, k: int = 0, lag: float = 0.1, dq: float = 1.5) -> float:
+    """The course's lag of the tacho loop, e = q̇*(K_d + R B_eff/K_m)/K_p at the quintic's top
+    speed 15 Δq / (8 T): the T that makes it `lag`."""
+    act = a.exp.robot.actuators[k]
+    tau = (a.exp.Kd[k] + act.R * act.B_eff / act.Km) / a.exp.Kp[k]
+    return tau * 15 * dq / (8 * lag)
+
+
+def test_feedforward_exercise_1_the_lag_formula_finds_T_move():
+    a, _, _ = run("feedforward", controller="pd")
+    T = round(_lag_T(a) / 0.05) * 0.05                  # the slider's step
+    assert 1.5 < T < 2.5
+    _, s, st = run("feedforward", controller="pd", T_move=T)
+    assert st[0].passed, st[0].value
+    assert s.metrics["max_error"][0] == pytest.approx(0.1, rel=0.05)
+    for wrong in (0.8, 4.0, round(T / 2 / 0.05) * 0.05):
+        assert not run("feedforward", controller="pd", T_move=wrong)[2][0].passed
+    assert not run("feedforward", controller="feedforward", T_move=T)[2][0].passed  # asks for pd
+
+
+def test_feedforward_exercise_2_needs_the_pose_inertia():
+    a, _, st = run("feedforward", T_move=2.0)
+    assert not st[1].passed
+    ratio = a.j_eff_start[0] / a.j_eff_mean[0]          # J_m + r² d_11(q) at qz over the mean
+    assert ratio == pytest.approx(a.exp.robot.j_eff(0, a.exp.robot.poses["qz"]) / a.j_eff_mean[0])
+    _, s, st = run("feedforward", T_move=2.0, ff_j_scale=round(ratio, 2))
+    assert st[1].passed, st[1].value
+    for scale in (0.5, 1.0, 2.0, round(ratio, 2) + 0.1, round(ratio, 2) - 0.1):
+        assert not run("feedforward", T_move=2.0, ff_j_scale=scale)[2][1].passed
+
+
+def test_feedforward_cuts_the_lag_by_orders_of_magnitude():
+    e_pd = run("feedforward", controller="pd")[1].metrics["max_error"][0]
+    e_ff = run("feedforward")[1].metrics["max_error"][0]
+    assert e_pd / e_ff > 100
+
+
+def test_computed_torque_exercise_1_needs_the_coupling_not_only_gravity():
+    _, s, st = run("computed-torque")
+    assert st[0].passed, st[0].value
+    for changes in ({"gravity_only": 1}, {"controller": "pd"}, {"controller": "feedforward"}):
+        assert not run("computed-torque", **changes)[2][0].passed, changes
+
+
+def test_computed_torque_exercise_2_table_size_from_the_h_squared_law():
+    e10 = table_errors(TRACK.analyse(TRACK.from_lesson(LESSONS["computed-torque"],
+                                                       LESSONS["computed-torque"].initial_values())).exp, (10,)).worst[0]
+    assert e10 == pytest.approx(0.58, rel=0.03)        # the number the question quotes
+    N = 1 + 9 * 5                                      # spacing h ∝ 1/(N − 1), 5× finer: 25× smaller
+    for n in (N, N + 4):
+        st = run("computed-torque", lut=n)[2][1]
+        assert st.passed, (n, st.value)
+    for n in (0, 10, 20, 100, 400):
+        assert not run("computed-torque", lut=n)[2][1].passed, n
+
+
+def test_computed_torque_exercise_3_payload():
+    assert run("computed-torque", payload=5.0)[2][2].passed
+    for c in ("pd", "feedforward"):
+        assert not run("computed-torque", payload=5.0, controller=c)[2][2].passed, c
+    a, s, _ = run("computed-torque", payload=5.0)
+    e_pd = run("computed-torque", payload=5.0, controller="pd")[1].metrics["worst_max_error"]
+    assert e_pd / s.metrics["worst_max_error"] > 10       # "not exact, yet nice results"
+
+
+def test_xi2_parts_sum_to_the_inverse_dynamics_and_split_as_the_course_writes():
+    exp = TRACK.analyse(TRACK.from_lesson(LESSONS["computed-torque"], LESSONS["computed-torque"].initial_values())).exp
+    p = xi2_parts(exp)
+    assert tuple(p.parts) == PART_NAMES
+    ref_q = exp.robot.variant().model
+    data = ref_q.createData()
+    from app.experiments.joint_track.simulate import motion
+    ref = motion(exp)[0]
+    Q, QD, QDD = ref.sample_many(p.t)
+    for i in range(0, len(p.t), 37):
+        tau = pin.rnea(ref_q, data, Q[i], QD[i], QDD[i])
+        assert np.allclose(p.total[i], tau, atol=1e-9)
+        M = pin.crba(ref_q, data, Q[i])
+        M = np.triu(M) + np.triu(M, 1).T
+        assert np.allclose(p.parts["own inertia"][i], np.diag(M) * QDD[i], atol=1e-9)
+        assert np.allclose(p.parts["gravity"][i], pin.computeGeneralizedGravity(ref_q, data, Q[i]), atol=1e-9)
+    acts = exp.robot.actuators
+    volts = np.array([a.R * a.r / a.Km for a in acts])
+    d = p.total - p.parts["own inertia"]
+    assert np.allclose(p.xi2(), d * volts)
+
+
+def test_table_error_falls_as_one_over_n_squared():
+    exp = TRACK.analyse(TRACK.from_lesson(LESSONS["computed-torque"], LESSONS["computed-torque"].initial_values())).exp
+    te = table_errors(exp, (21, 41, 81, 161))
+    ratios = te.worst[:-1] / te.worst[1:]
+    assert np.all((ratios > 3.3) & (ratios < 4.8)), ratios
