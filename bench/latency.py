@@ -38,6 +38,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from app.experiments import joint_step
+from app.experiments.joint_step import plots  # noqa: E402
 from app import figures  # noqa: E402
 from app.ui.server import LabServer  # noqa: E402
 from app.headless.wsclient import LabClient  # noqa: E402
@@ -155,10 +156,11 @@ def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int |
             s = joint_step.simulation(a, *variants.run(exp))
             for job in {variants.key(*j): j for view in views for j in view.variants(a)}.values():
                 variants.run(*job)
-            for fig in (figures.step_response_spec(a, s), figures.root_locus_spec(a, "Kp"),
-                        figures.root_locus_spec(a, "Kd"), figures.bode_spec(a)):
+            for fig in (figures.step_response_spec(plots.step_plot(a, s)),
+                        figures.root_locus_spec(plots.locus_plot(a, "Kp")),
+                        figures.root_locus_spec(plots.locus_plot(a, "Kd")), figures.bode_spec(a.bode, a.stable)):
                 figures.to_json(fig)
-            figures.readout(a, s)
+            figures.readout(plots.readout(a, s))
             times.append(time.perf_counter() - t0)
         out[BASELINE] = times
     return out

@@ -88,11 +88,18 @@ def _thin(x: np.ndarray, *ys: np.ndarray, n: int = MAX_POINTS) -> list[np.ndarra
     return [np.asarray(a)[idx] for a in (x, *ys)]
 
 
-def reference_trace(exp) -> dict:
-    """The step θ* − θ*(0⁻) over the run, dotted grey, on the first axes."""
-    return {"type": "scatter", "x": np.array([0.0, 0.0, exp.duration]), "y": np.array([0.0, exp.step, exp.step]),
+def reference_trace(frame) -> dict:
+    """The step θ* − θ*(0⁻) over the run (a data.Frame), dotted grey, on the first axes."""
+    return {"type": "scatter", "x": np.array([0.0, 0.0, frame.duration]),
+            "y": np.array([0.0, frame.step, frame.step]),
             "mode": "lines", "name": "reference θ*", "line": {"color": GREY, "width": 1.5, "dash": "dot"},
             "xaxis": "x", "yaxis": "y"}
+
+
+def _limits(v_max: float, xref: str = "x2 domain", yref: str = "y2", width: float = 1) -> list[dict]:
+    """The drive's limits ±v_max, dotted red lines across the voltage axes."""
+    return [{"type": "line", "xref": xref, "yref": yref, "x0": 0, "x1": 1, "y0": lim, "y1": lim,
+             "line": {"color": RED, "width": width, "dash": "dot"}} for lim in (v_max, -v_max)]
 
 
 def _bounded(t: np.ndarray, y: np.ndarray, bound: float) -> tuple[np.ndarray, np.ndarray, bool]:

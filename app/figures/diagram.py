@@ -2,11 +2,12 @@
 the stepped joint (P, PD on the error, PD with tachometer feedback, PID, state feedback with or
 without an observer), the drive (the voltage v through the ±v_max saturation), the joint in the
 course's reduced form Θ(s) = (K_m/R)/(s(J_eff s + B_eff)) V(s) − 1/(s(J_eff s + B_eff)) r D(s),
-and the feedback paths. Plotly shapes and annotations only, as figures_joint.motor_diagram_spec.
+and the feedback paths. Plotly shapes and annotations only, as motor_diagram.motor_diagram_spec.
 
 The diagram shows symbols, never numbers: it depends on the loop's structure alone
 (`Structure`), so a slider that moves a gain leaves it as it is, and PlotView.show sends it once.
-`structure_of` reads the structure off an Analysis; `block_diagram_spec` draws one, cached.
+An experiment reads the structure off its analysis (app.experiments.joint_step.plots.structure);
+`block_diagram_spec` draws one, cached.
 Every shape and annotation carries a `name` ("block:C", "lane:θ̇→v", …) that the tests read.
 """
 from __future__ import annotations
@@ -16,7 +17,6 @@ import re
 from dataclasses import dataclass
 
 from app.figures.common import BLUE, GREEN, GREY, ORANGE, RED, _spec
-from app.experiments.joint_step import Analysis
 
 INK, PURPLE = "#343a40", "#7048e8"
 KP, KD, KI, KM = "K<sub>p</sub>", "K<sub>d</sub>", "K<sub>i</sub>", "K<sub>m</sub>"
@@ -42,33 +42,14 @@ STATE_LAWS = ("state_feedback", "lqr", "observer")
 
 @dataclass(frozen=True)
 class Structure:
-    """What the diagram depends on: the controller law (an joint_step.CONTROLLERS name) and the
-    optional parts drawn with it."""
+    """What the diagram depends on: the controller law (a joint-step CONTROLLERS name) and the
+    optional parts drawn with it (an optional part is drawn when it is on or can be switched on)."""
 
     controller: str
     filtered: bool = False        # derivative filter K_d s/(1 + τ s) (pd, pid_error)
     antiwindup: str = "none"      # pid, pid_error: "clamp" | "backcalc" draws the path back
     gravity_ff: bool = False      # g(q) fed forward as the voltage r R g(q)/K_m
     noise: bool = False           # measurement noise n added to θ
-
-
-def structure_of(a: Analysis, adjustable: frozenset[str] | set[str] = frozenset()) -> Structure:
-    """The structure of the analysed loop. `adjustable`: the experiment fields the page lets the
-    student change (the lesson's sliders and choices); an optional part is drawn when it is on
-    or can be switched on, so that dragging its slider through 0 does not redraw the diagram."""
-    exp = a.exp
-    c = exp.controller
-    on = lambda name, value: value > 0 or name in adjustable  # noqa: E731
-    return Structure(
-        controller=c,
-        filtered=c in ("pd", "pid_error") and on("tau", exp.tau),
-        antiwindup=exp.antiwindup if c.startswith("pid") else "none",
-        gravity_ff=on("gravity_ff", exp.gravity_ff),
-        noise=on("noise", exp.noise))
-
-
-def diagram_spec(a: Analysis, adjustable: frozenset[str] = frozenset()) -> dict:
-    return block_diagram_spec(structure_of(a, frozenset(adjustable)))
 
 
 # --- drawing primitives (diagram units: x to the right, y up, the main path on y = 0) ----------

@@ -1,24 +1,23 @@
 """Root loci of a joint's loop against one gain, the closed-loop poles marked."""
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from app.analysis import linear
-from app.experiments.joint_step import Analysis, Simulation
-from app.figures.common import (BLUE, GREEN, GREY, ORANGE, RED, _axis, _bounded, _complex, _note, _spec, _thin,
-                                figure, fmt, reference_trace)
+from app.figures.common import BLUE, GREY, RED, _axis, _note, _spec, figure, fmt
+from app.figures.data import LocusPlot
 
 
 _GAIN_TEXT = {"Kp": ("K_p", "V/rad"), "Kd": ("K_d", "V·s/rad"), "Ki": ("K_i", "V/(rad·s)")}
+_SYMBOL = {"Kp": "K_p", "Kd": "K_d", "Ki": "K_i", "tau": "τ"}
 
 
-def root_locus_spec(a: Analysis, gain: str) -> dict:
-    """Closed-loop poles as `gain` goes from 0 to ∞ (the other gains as set), the current poles
-    (= linear.closed_loop_poles) marked with red crosses, the jω axis, its crossings."""
-    rl = a.locus(gain)
-    loop = a.loop
+def root_locus_spec(p: LocusPlot) -> dict:
+    """Closed-loop poles as p.gain goes from 0 to ∞ (the other gains as set: p.locus), the poles
+    p.poles marked with red crosses (named for the gains p.held, if some are held, e.g. K_d = 0),
+    the jω axis, its crossings."""
+    rl, gain = p.locus, p.gain
+    held = ", ".join(f"{_SYMBOL[g]} = {fmt(v)}" for g, v in p.held)
+    poles_name = f"poles at {_SYMBOL[gain]} as set, {held}" if p.held else "current poles"
     data: list[dict] = []
     for j in range(rl.loci.shape[1]):
         z = rl.loci[:, j]
@@ -40,18 +39,17 @@ def root_locus_spec(a: Analysis, gain: str) -> dict:
                      "name": "jω crossing", "marker": {"symbol": "diamond", "size": 9, "color": RED},
                      "customdata": np.array([k for k, _ in cross for _ in (1, 2)]),
                      "hovertemplate": f"{_GAIN_TEXT[gain][0]} = %{{customdata:.3g}}<extra>stability limit</extra>"})
-    poles = a.poles
+    poles = p.poles
     data.append({"type": "scatter", "x": poles.real, "y": poles.imag, "mode": "markers",
-                 "name": "current poles", "marker": {"symbol": "x", "size": 14, "color": RED,
+                 "name": poles_name, "marker": {"symbol": "x", "size": 14, "color": RED,
                                                      "line": {"width": 1.5, "color": "white"}},
                  "hovertemplate": "s = %{x:.4g} %{y:+.4g}j<extra>current pole</extra>"})
     pts = np.concatenate([poles, rl.start, rl.ends, [1j * w for _, w in cross]])
     R = 1.35 * max(float(np.max(np.abs(pts))) if pts.size else 1.0, 1e-6)
     notes = []
-    if not a.stable:
+    if not p.stable:
         notes.append(_note("current setting: UNSTABLE (a pole in the right half plane)"))
-    others = ", ".join(f"{_GAIN_TEXT[g][0]} = {fmt(getattr(loop, g))}" for g in ("Kp", "Kd", "Ki")
-                       if g != gain and (g != "Ki" or loop.structure in ("pid", "pid_error")))
+    others = ", ".join(f"{_GAIN_TEXT[g][0]} = {fmt(v)}" for g, v in p.others)
     layout = {
         "title": f"Root locus against {_GAIN_TEXT[gain][0]} ({others})",
         "xaxis": _axis("Re s [rad/s]", range=[-R, 0.3 * R], zeroline=False),
@@ -72,5 +70,5 @@ def root_locus_spec(a: Analysis, gain: str) -> dict:
     return _spec(data, layout)
 
 
-def root_locus(a: Analysis, gain: str) -> go.Figure:
-    return figure(root_locus_spec(a, gain))
+def root_locus(p: LocusPlot):
+    return figure(root_locus_spec(p))

@@ -96,16 +96,17 @@ class LabServer:
         """Compute each lesson once at its initial values, so that the first student does not pay
         for first-use costs (robot sampling, plotly's JSON encoder, python-control)."""
         from app.experiments.registry import get
+        from app.experiments.joint_step import plots
         from app import figures
 
         for lesson in self.lessons.values():
             etype = get(lesson.scenario.experiment)
             a = etype.analyse(etype.from_lesson(lesson, lesson.initial_values()))
             s = etype.simulation(a, *etype.run_job(a.exp))
-            figures.to_json(figures.step_response_spec(a, s))
+            figures.to_json(figures.step_response_spec(plots.step_plot(a, s)))
             for gain in ("Kp", "Kd"):
-                figures.to_json(figures.root_locus_spec(a, gain))
-            figures.to_json(figures.bode_spec(a))
+                figures.to_json(figures.root_locus_spec(plots.locus_plot(a, gain)))
+            figures.to_json(figures.bode_spec(a.bode, a.stable))
             figures.placeholder("").to_json()      # plotly's own encoder, for the first page
 
     def start(self, lesson_id: str | None = None, host: str = "127.0.0.1", port: int = 8080,

@@ -7,7 +7,7 @@ from typing import Callable
 from app.page import exercises
 from app import figures
 from app.ui import scene
-from app.experiments.joint_step import Analysis, Simulation, values_of
+from app.experiments.joint_step import Analysis, Simulation, plots, values_of
 from app.ui.views.base import PlotView, View, ViewContext
 
 
@@ -25,11 +25,11 @@ class StepResponseView(PlotView):
 
     def linear(self, a: Analysis) -> None:
         if self._last_sim is None or self._slow():
-            self.show(figures.step_response_spec(a, self._last_sim, stale=True))
+            self.show(figures.step_response_spec(plots.step_plot(a, self._last_sim, stale=True)))
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         self._last_sim = s
-        self.show(figures.step_response_spec(a, s))
+        self.show(figures.step_response_spec(plots.step_plot(a, s)))
 
 
 class RootLocusView(PlotView):
@@ -40,15 +40,14 @@ class RootLocusView(PlotView):
         super().__init__(ctx)
 
     def linear(self, a: Analysis) -> None:
-        from app.figures.pd import held_root_locus_spec
-        self.show(held_root_locus_spec(a, self.gain, self.hold) if self.hold else figures.root_locus_spec(a, self.gain))
+        self.show(figures.root_locus_spec(plots.locus_plot(a, self.gain, self.hold)))
 
 
 class BodeView(PlotView):
     title = "Bode"
 
     def linear(self, a: Analysis) -> None:
-        self.show(figures.bode_spec(a))
+        self.show(figures.bode_spec(a.bode, a.stable))
 
 
 class ArmView(View):
@@ -92,10 +91,10 @@ class ReadoutView(View):
             self.md.content = text
 
     def linear(self, a: Analysis) -> None:
-        self._set(figures.readout(a, None))
+        self._set(figures.readout(plots.readout(a)))
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
-        self._set(figures.readout(a, s))
+        self._set(figures.readout(plots.readout(a, s)))
 
     def remove(self) -> None:
         self.folder.remove()

@@ -1,5 +1,5 @@
 """The block diagram of the lesson's loop (view "block_diagram"), drawn from its experiment by
-app/ui/figures_diagram.py. It depends on the loop's structure alone, so it is sent once and again
+app/figures/diagram.py. It depends on the loop's structure alone, so it is sent once and again
 only when the structure changes (e.g. the anti-windup choice), never when a gain moves.
 Named in app/ui/views/__init__.py (VIEWS, PLOTS)."""
 from __future__ import annotations
@@ -7,7 +7,7 @@ from __future__ import annotations
 from typing import Callable
 
 from app.figures import diagram as fd
-from app.experiments.joint_step import Analysis
+from app.experiments.joint_step import Analysis, plots
 from app.ui.views.base import PlotView, View, ViewContext
 
 
@@ -23,7 +23,7 @@ class BlockDiagramView(PlotView):
         self.structure: fd.Structure | None = None
 
     def linear(self, a: Analysis) -> None:
-        st = fd.structure_of(a, self.adjustable)
+        st = plots.structure(a, self.adjustable)
         if st != self.structure:
             self.show(fd.block_diagram_spec(st))
             self.structure = st

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from typing import Callable
 
-from app.figures import joint as fj
-from app.experiments.joint_step import Analysis, Simulation
+from app import figures
+from app.experiments.joint_step import Analysis, Simulation, plots
 from app.ui.views.base import PlotView, View, ViewContext
 
 
@@ -19,24 +19,25 @@ class _LinearPlot(PlotView):
         self.show(type(self).build(a))
 
 
+
 class MotorSpeedStepView(_LinearPlot):
     title = "Motor: full vs reduced"
-    build = staticmethod(fj.motor_speed_step_spec)
+    build = staticmethod(lambda a: figures.motor_speed_step_spec(*plots.motor_speed_step(a)))
 
 
 class MotorBodeView(_LinearPlot):
     title = "Motor Bode"
-    build = staticmethod(fj.motor_bode_spec)
+    build = staticmethod(lambda a: figures.motor_bode_spec(*plots.motor_bode(a)))
 
 
 class GearSweepView(_LinearPlot):
     title = "Gear ratio sweep"
-    build = staticmethod(fj.gear_sweep_spec)
+    build = staticmethod(lambda a: figures.gear_sweep_spec(*plots.gear_sweep(a)))
 
 
 class MotorDiagramView(_LinearPlot):
     title = "Motor diagram"
-    build = staticmethod(fj.motor_diagram_spec)
+    build = staticmethod(lambda a: figures.motor_diagram_spec(a.actuator, a.exp.J_eff))
 
 
 class _MotionPlot(PlotView):
@@ -50,12 +51,12 @@ class _MotionPlot(PlotView):
 
 class JEffMotionView(_MotionPlot):
     title = "J_eff along the motion"
-    build = staticmethod(fj.j_eff_motion_spec)
+    build = staticmethod(lambda a, s: figures.j_eff_motion_spec(*plots.j_eff_motion(a, s)))
 
 
 class DisturbancePartsView(_MotionPlot):
     title = "Parts of d_k"
-    build = staticmethod(fj.disturbance_parts_spec)
+    build = staticmethod(lambda a, s: figures.disturbance_parts_spec(plots.joint_motion(a, s)))
 
 
 class MotorReadoutView(View):
@@ -68,7 +69,7 @@ class MotorReadoutView(View):
                 self.md = ctx.client.gui.add_markdown("…")
 
     def linear(self, a: Analysis) -> None:
-        text = fj.motor_readout(a)
+        text = figures.motor_readout(plots.motor_readout(a))
         if self.md.content != text:
             self.md.content = text
 

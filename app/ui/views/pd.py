@@ -19,11 +19,11 @@ from __future__ import annotations
 import math
 
 from app.analysis import linear
-from app.figures import pd as figures_pd
-from app.figures.pd import ERROR_STRUCTURES
+from app import figures
 from app.page import variants
 from app.experiments import joint_step
-from app.experiments.joint_step import Analysis, Simulation, values_of
+from app.experiments.joint_step import Analysis, Simulation, plots, values_of
+from app.experiments.joint_step.loops import ERROR_STRUCTURES, counterpart_controller
 from app.ui.views.base import PlotView, View, ViewContext
 
 
@@ -44,23 +44,23 @@ class StructureCompareView(PlotView):
 
     def linear(self, a: Analysis) -> None:
         if self._last is None:
-            self.show(figures_pd.structure_compare_spec(a, None, None))
+            self.show(figures.structure_compare_spec(plots.structure_compare(a, None, None)))
 
     def variants(self, a: Analysis) -> list:
-        return [variants.variant(a, controller=figures_pd.counterpart_controller(a.exp.controller))]
+        return [variants.variant(a, controller=counterpart_controller(a.exp.controller))]
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
-        other = figures_pd.counterpart_controller(a.exp.controller)
+        other = counterpart_controller(a.exp.controller)
         s_other = extra_simulation(a, controller=other)
         self._last = (s, s_other)
-        self.show(figures_pd.structure_compare_spec(a, s, s_other))
+        self.show(figures.structure_compare_spec(plots.structure_compare(a, s, s_other)))
 
 
 class PoleZeroView(PlotView):
     title = "Poles & zeros"
 
     def linear(self, a: Analysis) -> None:
-        self.show(figures_pd.pole_zero_spec(a))
+        self.show(figures.pole_zero_spec(*plots.pole_zero(a)))
 
 
 # --- voltage ---------------------------------------------------------------------------------
@@ -68,7 +68,7 @@ class VoltageView(PlotView):
     title = "Voltage"
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
-        self.show(figures_pd.voltage_spec(a, s))
+        self.show(figures.voltage_spec(plots.frame(a), a.exp.tau, plots.run(a, s)))
 
 
 class FilterView(PlotView):
@@ -82,9 +82,10 @@ class FilterView(PlotView):
     def simulated(self, a: Analysis, s: Simulation) -> None:
         if a.loop.structure in ERROR_STRUCTURES and a.exp.tau > 0:
             plain = extra_simulation(a, tau=0.0)
-            self.show(figures_pd.voltage_spec(a, s, plain, "without filter (τ = 0)"))
+            self.show(figures.voltage_spec(plots.frame(a), a.exp.tau, plots.run(a, s), plots.run(a, plain),
+                                           "without filter (τ = 0)"))
         else:
-            self.show(figures_pd.voltage_spec(a, s))
+            self.show(figures.voltage_spec(plots.frame(a), a.exp.tau, plots.run(a, s)))
 
 
 # --- Routh readout -------------------------------------------------------------------------
@@ -96,7 +97,7 @@ class RouthView(View):
                 self.md = ctx.client.gui.add_markdown("…")
 
     def linear(self, a: Analysis) -> None:
-        text = figures_pd.routh_markdown(a)
+        text = figures.routh_markdown(*plots.routh(a))
         if self.md.content != text:
             self.md.content = text
 
@@ -181,8 +182,8 @@ class ErrorVsGainView(PlotView):
         kp = a.loop.Kp
         rng = self._range or (0.1 * kp, 10 * kp)
         d0r = joint_step.ramp_load(a, a.exp.rate) if self.ramp else None
-        return figures_pd.error_vs_gain_spec(a, rng, d0r, sorted(self.points_pos.items()),
-                                             sorted(self.points_vel.items()), current)
+        return figures.error_vs_gain_spec(plots.error_vs_gain(a, rng, d0r, sorted(self.points_pos.items()),
+                                                              sorted(self.points_vel.items()), current))
 
     def _track(self, a: Analysis) -> None:
         setting = tuple(sorted((k, v) for k, v in values_of(a).items() if k != "Kp"))
@@ -225,8 +226,8 @@ class RampErrorView(PlotView):
     def simulated(self, a: Analysis, s: Simulation) -> None:
         ramp = extra_simulation(a, reference="ramp")
         eps = joint_step.eps_vel(a)
-        self.show(figures_pd.tracking_error_spec(
-            a, ramp, eps, f"Tracking error on the ramp θ* = θ̇₁ t, θ̇₁ = {a.exp.rate:g} rad/s (motor side)"))
+        self.show(figures.tracking_error_spec(
+            a.exp.duration, plots.run(a, ramp), eps, f"Tracking error on the ramp θ* = θ̇₁ t, θ̇₁ = {a.exp.rate:g} rad/s (motor side)"))
 
 
 VIEWS = {

@@ -17,8 +17,9 @@ from dataclasses import replace
 
 from app.experiments.joint_step import ANTIWINDUP, STATE_SPACE
 from app.page import variants
-from app.figures import pid as figures_pid
-from app.experiments.joint_step import Analysis, Simulation
+from app import figures
+from app.experiments.joint_step import Analysis, Simulation, plots
+from app.experiments.joint_step.designs import designs, pid_forms, symmetric_optimum_of
 from app.ui.views.base import PlotView, View, ViewContext
 
 
@@ -56,8 +57,9 @@ class PidFormsView(PlotView):
                 self.md = ctx.client.gui.add_markdown("…")
 
     def linear(self, a: Analysis) -> None:
-        self.show(figures_pid.pid_forms_spec(a))
-        text = figures_pid.pid_forms_table(a)
+        forms = pid_forms(a)
+        self.show(figures.pid_forms_spec(forms))
+        text = figures.pid_forms_table(forms)
         if self.md.content != text:
             self.md.content = text
 
@@ -81,12 +83,12 @@ class AntiwindupView(PlotView):
     def simulated(self, a: Analysis, s: Simulation) -> None:
         runs = {kind: s if kind == a.exp.antiwindup else variants.simulation_of(a, *_same_loops(a, antiwindup=kind))
                 for kind in ANTIWINDUP}
-        self.show(figures_pid.antiwindup_spec(a, runs))
+        self.show(figures.antiwindup_spec(plots.frame(a), plots.runs(a, runs), a.exp.antiwindup))
 
 
 @functools.lru_cache(maxsize=4)
 def _designs(a: Analysis) -> dict:
-    return figures_pid.designs(a)
+    return designs(a)
 
 
 class StateSpaceCompareView(PlotView):
@@ -99,14 +101,14 @@ class StateSpaceCompareView(PlotView):
         ds = _designs(a)
         runs = {kind: s if kind == a.exp.controller else variants.simulation_of(a, d.exp, d.loops)
                 for kind, d in ds.items()}
-        self.show(figures_pid.state_space_spec(a, ds, runs))
+        self.show(figures.state_space_spec(plots.frame(a), plots.runs(a, runs), a.exp.controller))
 
 
 class PoleMapView(PlotView):
     title = "Pole map"
 
     def linear(self, a: Analysis) -> None:
-        self.show(figures_pid.pole_map_spec(_designs(a)))
+        self.show(figures.pole_map_spec(plots.pole_map(_designs(a))))
 
 
 class SymmetricOptimumView(View):
@@ -139,7 +141,7 @@ class SymmetricOptimumView(View):
     def apply(self) -> None:
         if self._a is None:
             return
-        so = figures_pid.symmetric_optimum_of(self._a, float(self.factor.value))
+        so = symmetric_optimum_of(self._a, float(self.factor.value))
         names = {s.name for s in self.ctx.lesson.sliders}
         values = {"Kp": so.parallel.Kp, "Ki": so.parallel.Ki}
         if "Kd" in names:
@@ -151,7 +153,7 @@ class SymmetricOptimumView(View):
 
     def _show(self, a: Analysis) -> None:
         try:
-            text = figures_pid.symmetric_optimum_text(a, figures_pid.symmetric_optimum_of(a, float(self.factor.value)))
+            text = figures.symmetric_optimum_text(symmetric_optimum_of(a, float(self.factor.value)), a.bode)
         except ValueError as exc:
             text = str(exc)
         if self.md.content != text:
