@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from app.figures import pid as figures_pid
+from app.experiments.joint_step.designs import symmetric_optimum_of
 from app.ui.session import STORAGE_KEY
 from app.ui.views.pid import SymmetricOptimumView
 
@@ -26,7 +26,7 @@ def test_choice_dropdown_and_tuning_button(connect):
     client.click("Set K_p, K_i by the symmetric optimum")
     client.wait_status(run + 1)
     a = next(v for v in session.views if isinstance(v, SymmetricOptimumView))._a
-    so = figures_pid.symmetric_optimum_of(a, 2.0)
+    so = symmetric_optimum_of(a, 2.0)
     # the page shows the values the button set (up to the slider's own rounding of K_p)
     wait_until(lambda: session.shown_values.get("Kp") == pytest.approx(so.parallel.Kp, rel=1e-9)
                and client.run() == session.run, what="the tuned values on the page")

@@ -17,7 +17,8 @@ from app.lessons import VIEW_NAMES, load_lessons
 from app.experiments import joint_step
 from app import figures
 from app.figures import diagram as fd
-from app.figures.diagram import RAD, Structure, block_diagram_spec, structure_of
+from app.figures.diagram import RAD, Structure, block_diagram_spec
+from app.experiments.joint_step.plots import structure as structure_of
 from app.ui.views import PLOTS, VIEWS, ViewContext
 from app.ui.views.diagram import BlockDiagramView
 
@@ -301,7 +302,7 @@ def test_the_figure_does_not_change_when_a_slider_moves(lessons, lesson_id):
     view.linear(b)
     assert view.sends == 1
     assert client.gui.handle._plotly_json_str == first
-    assert figures.to_json(fd.diagram_spec(a, view.adjustable)) == figures.to_json(fd.diagram_spec(b, view.adjustable))
+    assert figures.to_json(block_diagram_spec(structure_of(a, view.adjustable))) == figures.to_json(block_diagram_spec(structure_of(b, view.adjustable)))
 
 
 def test_the_figure_changes_with_the_structure(lessons):

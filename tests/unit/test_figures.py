@@ -19,6 +19,7 @@ from app.experiments import joint_step
 from app.page import exercises
 from app import figures
 from app.figures import common as fcommon
+from app.experiments.joint_step import plots
 from app.ui.session import Inbox
 
 
@@ -59,7 +60,7 @@ SETTINGS = [dict(), dict(Kd=0.268), dict(Ki=300.0), dict(Kp=60.0, Kd=0.5, Ki=100
 @pytest.mark.parametrize("gain", ["Kp", "Kd"])
 def test_root_locus_marks_the_closed_loop_poles(lesson, values, gain):
     a = analysis(lesson, **values)
-    fig = figures.root_locus(a, gain)
+    fig = figures.root_locus(plots.locus_plot(a, gain))
     t = trace(fig, "current poles")
     marked = np.sort_complex(np.asarray(t.x) + 1j * np.asarray(t.y))
     np.testing.assert_allclose(marked, linear.closed_loop_poles(a.loop), rtol=1e-12, atol=1e-9)
@@ -75,7 +76,7 @@ def test_root_locus_marks_the_closed_loop_poles(lesson, values, gain):
 @pytest.mark.parametrize("values", SETTINGS)
 def test_step_prediction_is_pythons_controls_step_response(lesson, values):
     a = analysis(lesson, **values)
-    fig = figures.step_response(a, None)
+    fig = figures.step_response(plots.step_plot(a, None))
     t = trace(fig, "linear model")
     x = np.asarray(t.x)
     F = linear.closed_loop_reference(a.loop)
@@ -102,7 +103,7 @@ def test_fast_step_response_is_exact(num, den):
 def test_step_figure_draws_the_simulation(lesson):
     a = analysis(lesson)
     s = joint_step.simulate_analysis(a)
-    fig = figures.step_response(a, s)
+    fig = figures.step_response(plots.step_plot(a, s))
     sim = trace(fig, "simulated robot")
     x, y = np.asarray(sim.x), np.asarray(sim.y)
     idx = np.searchsorted(s.t, x)
@@ -112,7 +113,7 @@ def test_step_figure_draws_the_simulation(lesson):
     # the simulated final error agrees with ε_pos of the linear model (no friction in this lesson)
     assert s.metrics["final_error"] == pytest.approx(a.eps_pos, rel=0.02)
     assert_valid_and_finite(fig)
-    stale = figures.step_response(a, s, stale=True)
+    stale = figures.step_response(plots.step_plot(a, s, stale=True))
     assert trace(stale, "simulated robot (previous values)")
 
 
@@ -134,7 +135,7 @@ def test_zeta_wn_follow_the_course_formulas(lesson):
 
 def test_bode_annotates_the_margins(lesson):
     a = analysis(lesson)
-    fig = figures.bode(a)
+    fig = figures.bode(a.bode, a.stable)
     b = linear.bode_data(a.loop)
     text = " ".join(n.text for n in fig.layout.annotations)
     assert f"phase margin {figures.fmt(b.pm)}°" in text and f"ω = {figures.fmt(b.wcp)} rad/s" in text
@@ -143,23 +144,23 @@ def test_bode_annotates_the_margins(lesson):
     assert_valid_and_finite(fig)
     pid = analysis(lesson, Ki=2000.0, Kd=0.0, Kp=5.0)         # a PID past its Routh bound
     assert not pid.stable
-    assert "UNSTABLE" in " ".join(n.text for n in figures.bode(pid).layout.annotations)
+    assert "UNSTABLE" in " ".join(n.text for n in figures.bode(pid.bode, pid.stable).layout.annotations)
 
 
 def test_unstable_loop_is_said_not_drawn_as_nan(lesson):
     a = analysis(lesson, Kp=5.0, Kd=0.0, Ki=2000.0)
     assert not a.stable and a.zeta_wn is not None
     s = joint_step.simulate_analysis(a)
-    for fig in (figures.step_response(a, s), figures.root_locus(a, "Kp"), figures.bode(a)):
+    for fig in (figures.step_response(plots.step_plot(a, s)), figures.root_locus(plots.locus_plot(a, "Kp")), figures.bode(a.bode, a.stable)):
         assert_valid_and_finite(fig)
         assert "UNSTABLE" in " ".join(n.text for n in fig.layout.annotations)
-    text = figures.readout(a, s)
+    text = figures.readout(plots.readout(a, s))
     assert "unstable" in text and "nan" not in text.lower()
 
 
 def test_every_axis_has_a_unit(lesson):
     a = analysis(lesson)
-    for fig in (figures.step_response(a, joint_step.simulate_analysis(a)), figures.root_locus(a, "Kp"), figures.bode(a)):
+    for fig in (figures.step_response(plots.step_plot(a, joint_step.simulate_analysis(a))), figures.root_locus(plots.locus_plot(a, "Kp")), figures.bode(a.bode, a.stable)):
         titled = [fig.layout[k].title.text for k in fig.layout
                   if k.startswith(("xaxis", "yaxis")) and fig.layout[k].title.text]
         assert titled and all("[" in t and "]" in t for t in titled), titled
@@ -183,10 +184,10 @@ def test_j_eff_range_scales_with_the_gear(lesson):
 def test_readout_reports_the_analysis(lesson):
     a = analysis(lesson)
     s = joint_step.simulate_analysis(a)
-    text = figures.readout(a, s)
+    text = figures.readout(plots.readout(a, s))
     assert figures.fmt(a.zeta_wn[0]) in text and figures.fmt(a.eps_pos) in text
     assert figures.fmt(s.metrics["overshoot_pct"]) in text
-    assert "—" in figures.readout(a, None) or "…" in figures.readout(a, None)
+    assert "—" in figures.readout(plots.readout(a, None)) or "…" in figures.readout(plots.readout(a, None))
 
 
 def test_thinning_keeps_every_extreme_and_draws_only_samples():
@@ -215,7 +216,7 @@ def test_thinning_keeps_every_extreme_and_draws_only_samples():
 def test_step_figure_draws_the_simulated_overshoot_exactly(lesson):
     a = analysis(lesson, Kd=0.02)                 # underdamped: a clear overshoot
     s = joint_step.simulate_analysis(a)
-    sim, volt = trace(figures.step_response(a, s), "simulated robot"), trace(figures.step_response(a, s), "voltage v")
+    sim, volt = trace(figures.step_response(plots.step_plot(a, s)), "simulated robot"), trace(figures.step_response(plots.step_plot(a, s)), "voltage v")
     assert len(s.t) > figures.MAX_POINTS >= len(sim.x) - 2
     assert max(sim.y) == s.theta.max() and min(volt.y) == s.v.min() and max(volt.y) == s.v.max()
 
@@ -223,8 +224,8 @@ def test_step_figure_draws_the_simulated_overshoot_exactly(lesson):
 def test_figure_json_is_small_enough_to_resend(lesson):
     a = analysis(lesson)
     s = joint_step.simulate_analysis(a)
-    sizes = [len(f.to_json()) for f in (figures.step_response(a, s), figures.root_locus(a, "Kp"),
-                                        figures.root_locus(a, "Kd"), figures.bode(a))]
+    sizes = [len(f.to_json()) for f in (figures.step_response(plots.step_plot(a, s)), figures.root_locus(plots.locus_plot(a, "Kp")),
+                                        figures.root_locus(plots.locus_plot(a, "Kd")), figures.bode(a.bode, a.stable))]
     assert max(sizes) < 120_000, sizes
 
 
@@ -258,7 +259,7 @@ def test_fast_json_is_plotlys_json(lesson):
     """What the page receives (figures.to_json of a spec) is what plotly.py would send."""
     a = analysis(lesson)
     s = joint_step.simulate_analysis(a)
-    for spec in (figures.step_response_spec(a, s), figures.root_locus_spec(a, "Kp"), figures.bode_spec(a)):
+    for spec in (figures.step_response_spec(plots.step_plot(a, s)), figures.root_locus_spec(plots.locus_plot(a, "Kp")), figures.bode_spec(a.bode, a.stable)):
         ours, theirs = json.loads(figures.to_json(spec)), json.loads(figures.figure(spec).to_json())
         assert ours["layout"] == theirs["layout"] and len(ours["data"]) == len(theirs["data"])
         for t1, t2 in zip(ours["data"], theirs["data"]):

@@ -22,7 +22,8 @@ from app.references import Quintic
 from app.experiments import joint_step
 from app.experiments.joint_step import motion as js_motion
 from app import figures
-from app.figures import joint as fj
+from app.experiments.joint_step import motor, plots
+from app.figures.motion import J_SCALE
 from app.ui.views import PLOTS, VIEWS
 
 
@@ -55,7 +56,7 @@ def test_fast_comparison_equals_compare_motor_models(lessons, values):
     """figures_joint.motor_comparison is the analysis function, faster: same grids, same numbers
     (rtol 1e-6 on the step, 1e-9 dB / deg on the Bode, exact poles and verdict)."""
     a = analysis(lessons["actuated-joint"], **values)
-    fast = fj.motor_comparison(a.actuator, a.exp.J_eff)
+    fast = motor.motor_comparison(a.actuator, a.exp.J_eff)
     ref = compare_motor_models(a.actuator, a.exp.J_eff)
     np.testing.assert_allclose(fast.t, ref.t, rtol=1e-12)
     scale = ref.final_speed
@@ -74,7 +75,7 @@ def test_speed_step_figure(lessons, values):
     a = analysis(lessons["actuated-joint"], **values)
     act, J = a.actuator, a.exp.J_eff
     c = compare_motor_models(act, J)
-    spec = fj.motor_speed_step_spec(a)
+    spec = figures.motor_speed_step_spec(*plots.motor_speed_step(a))
     valid(spec)
     full, = traces(spec, "full model (R, L)")
     red, = traces(spec, "reduced model (L = 0, B_eff)")
@@ -100,7 +101,7 @@ def test_speed_step_figure(lessons, values):
 def test_bode_figure(lessons, values):
     a = analysis(lessons["actuated-joint"], **values)
     act, J = a.actuator, a.exp.J_eff
-    spec = fj.motor_bode_spec(a)
+    spec = figures.motor_bode_spec(*plots.motor_bode(a))
     valid(spec)
     mag_red = [t for t in spec["data"] if t["name"] == "reduced model" and t["yaxis"] == "y"][0]
     mag_full = [t for t in spec["data"] if t["name"] == "full model (R, L)" and t["yaxis"] == "y"][0]
@@ -142,7 +143,7 @@ def test_actuated_joint_text_and_exercises_hold(lessons):
     emf = act.Kb * act.Km / act.R
     assert 0.97 <= emf / act.B_eff < 0.98                                   # "97 % of B_eff"
     assert 35 < act.B_eff / act.Bm < 45                                     # "about forty times"
-    assert 35 < fj.final_speed(dataclasses.replace(act, Kb=1e-12)) / fj.final_speed(act) < 45
+    assert 35 < motor.final_speed(dataclasses.replace(act, Kb=1e-12)) / motor.final_speed(act) < 45
     assert reduction_check(act, J).pole_ratio == 1.0 and a.actuator.reduction_ratio(J) < 0.1   # complex pair
     full = lambda L: dataclasses.replace(analysis(le, L=L).loop, model="full")   # noqa: E731
     assert linear.is_stable(full(0.019)) and not linear.is_stable(full(0.021))   # "near 20 mH"
@@ -161,11 +162,11 @@ def test_actuated_joint_text_and_exercises_hold(lessons):
 def test_readout_states_the_numbers(lessons):
     le = lessons["actuated-joint"]
     a = analysis(le)
-    text = fj.motor_readout(a)
+    text = figures.motor_readout(plots.motor_readout(a))
     assert figures.fmt(a.actuator.B_eff) in text and figures.fmt(a.actuator.Bm) in text
     assert "does not hold" in text and "UNSTABLE" not in text
-    assert "holds**" in fj.motor_readout(analysis(le, L=1e-4))
-    assert "the full model is UNSTABLE" in fj.motor_readout(analysis(le, L=0.03))
+    assert "holds**" in figures.motor_readout(plots.motor_readout(analysis(le, L=1e-4)))
+    assert "the full model is UNSTABLE" in figures.motor_readout(plots.motor_readout(analysis(le, L=0.03)))
 
 
 # --- lesson "effective-inertia": J_eff along a motion, the parts of d_k, the gear sweep ----
@@ -179,17 +180,17 @@ def motion_run(lessons):
 def test_j_eff_motion_figure(motion_run):
     a, s = motion_run
     k = a.exp.joint
-    spec = fj.j_eff_motion_spec(a, s)
+    spec = figures.j_eff_motion_spec(*plots.j_eff_motion(a, s))
     valid(spec)
     curve, = traces(spec, f"J_eff(q(t)), joint {k + 1}")
     m = js_motion.motion(a, s)
     expected = coupling.j_eff_along(a.exp.robot, k, m.q)
-    np.testing.assert_allclose(np.asarray(curve["y"]) * fj.J_SCALE, expected, rtol=1e-12)
+    np.testing.assert_allclose(np.asarray(curve["y"]) * J_SCALE, expected, rtol=1e-12)
     act = a.actuator
     D = np.array([a.exp.robot.mass_matrix(q)[k, k] for q in m.q])
     np.testing.assert_allclose(expected, act.Jm + act.r**2 * D, rtol=1e-12)      # J_m + r² d_kk(q)
     rng = joint_step.j_eff_range(a.exp.robot, k)
-    lines = sorted(sh["y0"] * fj.J_SCALE for sh in spec["layout"]["shapes"])
+    lines = sorted(sh["y0"] * J_SCALE for sh in spec["layout"]["shapes"])
     np.testing.assert_allclose(lines, [rng.min, rng.mean, rng.worst], rtol=1e-12)
     # the motion stays inside the range over the joint limits; robot.j_eff_range finds its extremes
     # by sampling + a local search, which here stops 1.3e-4 (relative) below the true maximum
@@ -205,7 +206,7 @@ def test_disturbance_parts_sum_to_the_inverse_dynamics(motion_run):
     k = a.exp.joint
     m = js_motion.motion(a, s)
     robot = a.exp.robot
-    spec = fj.disturbance_parts_spec(a, s)
+    spec = figures.disturbance_parts_spec(plots.joint_motion(a, s))
     valid(spec)
     total, = traces(spec, "d_k (sum)")
     ref = coupling.disturbance_parts(robot, k, m.q, m.qd, m.qdd)
@@ -261,7 +262,7 @@ def test_logged_accelerations_are_the_simulators(motion_run):
 def test_gear_sweep_figure(lessons, motion_run):
     a, _ = motion_run
     k = a.exp.joint
-    spec = fj.gear_sweep_spec(a)
+    spec = figures.gear_sweep_spec(*plots.gear_sweep(a))
     valid(spec)
     spread, = traces(spec, "spread of J_eff(q)")
     share, = traces(spec, "rotor share J_m/J_eff")
@@ -316,7 +317,7 @@ def test_views_are_registered():
 def test_motor_diagram_shows_the_joints_values(lessons, values):
     a = analysis(lessons["actuated-joint"], **values)
     act = a.actuator
-    spec = fj.motor_diagram_spec(a)
+    spec = figures.motor_diagram_spec(a.actuator, a.exp.J_eff)
     valid(spec)
     text = " ".join(n["text"] for n in spec["layout"]["annotations"])
     for x in (act.R, 1e3 * act.L, act.Km, act.Kb, act.Bm, a.exp.J_eff, act.Kb * act.Km / act.R,

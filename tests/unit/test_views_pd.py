@@ -1,4 +1,4 @@
-"""The PD-law and accuracy views (app/ui/views_pd.py, figures_pd.py) against the course's
+"""The PD-law and accuracy views (app/ui/views/pd.py, their figures and joint_step.loops) against the course's
 formulas and independent computations. Tolerances are stated where they are used."""
 from __future__ import annotations
 
@@ -18,7 +18,8 @@ from app.lessons import ACTIONS, HOLDABLE, LessonError, load_lesson, load_lesson
 from app.experiments import joint_step
 from app.experiments.joint_step import analysis as js_analysis
 from app import figures
-from app.figures import pd as figures_pd
+from app.experiments.joint_step import loops, plots
+from app.figures.time_response import STRUCTURE_NAME
 from app.ui.views import pd as views_pd
 from app.ui.views import ViewContext
 
@@ -88,7 +89,7 @@ def test_bad_hold_or_action_is_refused_with_its_field(tmp_path, extra, field):
 @pytest.mark.parametrize("values", [dict(), dict(Kp=20, Kd=0.1), dict(Kp=40, Kd=1.0, tau=0.005)])
 def test_pd_is_tacho_times_one_plus_td_s(lessons, values):
     a = analysis(lessons["pd-tacho"], **values)
-    pd, tacho = figures_pd.pd_and_tacho(a)
+    pd, tacho = loops.pd_and_tacho(a)
     assert pd.structure == "pd" and tacho.structure == "tacho" and tacho.tau == 0.0
     Fpd, Ft = linear.closed_loop_reference(pd), linear.closed_loop_reference(tacho)
     if pd.tau == 0:
@@ -97,10 +98,10 @@ def test_pd_is_tacho_times_one_plus_td_s(lessons, values):
         Td = pd.Kd / pd.Kp
         expected = np.polymul(np.atleast_1d(Ft.num[0][0]), [Td, 1.0])
         assert np.allclose(np.atleast_1d(Fpd.num[0][0]), expected, rtol=1e-12)
-        assert math.isclose(figures_pd.zero_of_pd(pd), -1.0 / Td, rel_tol=REL)
-        assert math.isclose(figures_pd.zero_of_pd(pd), linear.zero_of_pd(pd), rel_tol=REL)
+        assert math.isclose(loops.zero_of_pd(pd), -1.0 / Td, rel_tol=REL)
+        assert math.isclose(loops.zero_of_pd(pd), linear.zero_of_pd(pd), rel_tol=REL)
     else:   # the filtered numerator K_p(1 + τ s) + K_d s
-        z = figures_pd.zero_of_pd(pd)
+        z = loops.zero_of_pd(pd)
         assert abs(pd.Kp * (1 + pd.tau * z) + pd.Kd * z) < 1e-12 * pd.Kp
 
 
@@ -108,10 +109,10 @@ def test_structure_compare_predictions_match_python_control(lessons):
     """Each dashed curve = step·(step response of its Θ/Θ*) − ε_pos, against ct.step_response
     (abs 1e-6 of the step)."""
     a = analysis(lessons["pd-tacho"], Kp=40, Kd=0.84)
-    spec = figures_pd.structure_compare_spec(a, None, None)
+    spec = figures.structure_compare_spec(plots.structure_compare(a, None, None))
     assert_valid(spec)
-    for loop in figures_pd.pd_and_tacho(a):
-        tr = trace(spec, f"{figures_pd.STRUCTURE_NAME[loop.structure]} · linear")
+    for loop in loops.pd_and_tacho(a):
+        tr = trace(spec, f"{STRUCTURE_NAME[loop.structure]} · linear")
         t = np.asarray(tr["x"])
         idx = np.searchsorted(a.t, t)
         np.testing.assert_array_equal(a.t[idx], t)        # drawn at computed times (min/max thinned)
@@ -128,11 +129,11 @@ def test_structure_compare_simulates_both_and_they_agree_with_the_model(lessons)
     a = analysis(le, Kp=40, Kd=0.84, v_max=1000)
     s = joint_step.simulate_analysis(a)
     s_other = views_pd.extra_simulation(a, controller="tacho")
-    spec = figures_pd.structure_compare_spec(a, s, s_other)
+    spec = figures.structure_compare_spec(plots.structure_compare(a, s, s_other))
     assert_valid(spec)
     for name in ("PD on the error · simulated", "velocity feedback · simulated"):
         assert len(trace(spec, name)["x"]) > 10
-    pd, tacho = figures_pd.pd_and_tacho(a)
+    pd, tacho = loops.pd_and_tacho(a)
     m_pd = js_analysis._predicted_metrics(pd, a.exp.step, np.linspace(0, 1, 2001))
     m_t = js_analysis._predicted_metrics(tacho, a.exp.step, np.linspace(0, 1, 2001))
     assert m_pd.overshoot_pct > 2.0 and m_t.overshoot_pct < 1e-6     # the zero's overshoot
@@ -146,7 +147,7 @@ def test_structure_compare_simulates_both_and_they_agree_with_the_model(lessons)
 
 def test_pole_zero_marks_the_common_poles_and_the_zero(lessons):
     a = analysis(lessons["pd-tacho"], Kp=30, Kd=0.5)
-    spec = figures_pd.pole_zero_spec(a)
+    spec = figures.pole_zero_spec(*plots.pole_zero(a))
     assert_valid(spec)
     poles = linear.closed_loop_poles(a.loop)
     for name in ("poles, PD on the error", "poles, velocity feedback"):
@@ -171,7 +172,7 @@ def test_kp_locus_is_drawn_at_kd_zero(lessons):
     −B_eff/(2 J_eff); the marked poles are those of (K_p as set, K_d = 0), on the locus."""
     le = lessons["pd-tacho"]
     a = analysis(le, Kp=25, Kd=0.6)
-    spec = figures_pd.held_root_locus_spec(a, "Kp", le.held("root_locus_kp"))
+    spec = figures.root_locus_spec(plots.locus_plot(a, "Kp", le.held("root_locus_kp")))
     assert_valid(spec)
     act, J = a.actuator, a.loop.J_eff
     start = trace(spec, "K_p = 0")
@@ -194,7 +195,7 @@ def test_kp_locus_is_drawn_at_kd_zero(lessons):
 
 def test_kd_locus_keeps_the_slider_kp(lessons):
     a = analysis(lessons["pd-tacho"], Kp=25, Kd=0.6)
-    spec = figures.root_locus_spec(a, "Kd")
+    spec = figures.root_locus_spec(plots.locus_plot(a, "Kd"))
     tr = trace(spec, "current poles")
     marked = np.sort_complex(np.asarray(tr["x"]) + 1j * np.asarray(tr["y"]))
     assert np.allclose(marked, linear.closed_loop_poles(a.loop), rtol=1e-9)
@@ -212,13 +213,13 @@ def test_routh_readout_shows_the_course_coefficients(lessons):
     assert [c[0] for c in conds] == ["a2 > 0", "a1 > 0", "a0 > 0"]
     for (_, value, ok), e in zip(conds, expect):
         assert ok and math.isclose(value, e, rel_tol=1e-12)
-    text = figures_pd.routh_markdown(a)
+    text = figures.routh_markdown(*plots.routh(a))
     for e in expect:
         assert figures.fmt(e) in text
     assert "**stable**" in text
     # with the filter the polynomial is cubic: the extra first-column condition appears
     a3 = analysis(lessons["pd-tacho"], Kp=40, Kd=0.3, tau=0.01)
-    assert len(linear.routh(a3.loop).conditions) == 5 and "(a2·a1 − a3·a0)/a2" in figures_pd.routh_markdown(a3).replace(" · ", "·")
+    assert len(linear.routh(a3.loop).conditions) == 5 and "(a2·a1 − a3·a0)/a2" in figures.routh_markdown(*plots.routh(a3)).replace(" · ", "·")
 
 
 # --- the tuning action ---------------------------------------------------------------------------
@@ -282,7 +283,7 @@ def test_saturated_intervals_shade_exactly_the_clipped_samples(lessons):
     le = lessons["accuracy"]
     a = analysis(le, Kp=40, Kd=0.256, step=60, v_max=40)
     s = joint_step.simulate_analysis(a)
-    spec = figures_pd.voltage_spec(a, s)
+    spec = figures.voltage_spec(plots.frame(a), a.exp.tau, plots.run(a, s))
     assert_valid(spec)
     sat = s.result.saturated[:, a.exp.joint]
     rects = [sh for sh in spec["layout"]["shapes"] if sh["type"] == "rect"]
@@ -297,7 +298,7 @@ def test_saturated_intervals_shade_exactly_the_clipped_samples(lessons):
 def test_saturated_intervals_merge_beyond_the_limit():
     t = np.arange(1000) * 1e-3
     sat = (np.arange(1000) % 4) == 0              # 250 short runs
-    runs = figures_pd.saturated_intervals(t, sat, max_n=10)
+    runs = figures.saturated_intervals(t, sat, max_n=10)
     assert len(runs) == 10 and runs[0][0] == 0.0 and runs[-1][1] >= t[996]
 
 
@@ -307,7 +308,7 @@ def test_filter_view_compares_with_the_unfiltered_run(lessons):
     a = analysis(lessons["pd-tacho"], Kp=40, Kd=0.84, v_max=1000, noise=0.002, tau=0.005)
     s = joint_step.simulate_analysis(a)
     plain = views_pd.extra_simulation(a, tau=0.0)
-    spec = figures_pd.voltage_spec(a, s, plain, "without filter (τ = 0)")
+    spec = figures.voltage_spec(plots.frame(a), a.exp.tau, plots.run(a, s), plots.run(a, plain), "without filter (τ = 0)")
     assert_valid(spec)
     rms = lambda v: float(np.sqrt(np.mean(v ** 2)))  # noqa: E731
     assert rms(s.v) < 0.5 * rms(plain.v)
@@ -321,7 +322,7 @@ def test_error_vs_gain_curves_are_the_course_formulas(lessons):
     le = lessons["accuracy"]
     a = analysis(le, Kd=0.05, rate=15)
     d0r = joint_step.ramp_load(a, a.exp.rate)
-    spec = figures_pd.error_vs_gain_spec(a, (2, 100), d0r, [], [], (None, None))
+    spec = figures.error_vs_gain_spec(plots.error_vs_gain(a, (2, 100), d0r, [], [], (None, None)))
     assert_valid(spec)
     act = a.actuator
     k = act.Km / act.R
@@ -348,7 +349,7 @@ def test_simulated_errors_match_the_formulas(lessons, Kp):
     ramp = views_pd.extra_simulation(a, reference="ramp")
     e_vel = joint_step.eps_vel(a)
     assert math.isclose(ramp.metrics["final_error"], e_vel, rel_tol=5e-3)
-    spec = figures_pd.tracking_error_spec(a, ramp, e_vel, "ramp")
+    spec = figures.tracking_error_spec(a.exp.duration, plots.run(a, ramp), e_vel, "ramp")
     assert_valid(spec)
 
 

@@ -17,7 +17,8 @@ from app.lessons import LessonError, load_lesson, load_lessons
 from app.params import ParamError
 from app.experiments import joint_step
 from app import figures
-from app.figures import pid as figures_pid
+from app.experiments.joint_step import designs as js_designs, plots
+from app.figures.bode import forms_omega, frequency_response, same_numbers, same_numbers_gap
 
 LESSONS = load_lessons()
 
@@ -40,15 +41,15 @@ def hand_parallel(Kp, Ki, Kd, w):
 # --- the three forms ------------------------------------------------------------------------------
 def test_converted_forms_have_one_frequency_response():
     a = analysis("pid", Kp=18.0, Ki=300.0, Kd=0.02)
-    f = figures_pid.pid_forms(a)
+    f = js_designs.pid_forms(a)
     assert f.series is not None and f.refusal is None
-    w = figures_pid.forms_omega(f)
+    w = forms_omega(f)
     ref = hand_parallel(18.0, 300.0, 0.02, w)                  # the course's parallel form, by hand
     for form in (f.parallel, f.standard, f.series):
-        np.testing.assert_allclose(figures_pid.frequency_response(form, w), ref, rtol=1e-9)
+        np.testing.assert_allclose(frequency_response(form, w), ref, rtol=1e-9)
     s = f.series                                               # and the series form written out
     np.testing.assert_allclose(s.k / (s.Ti * 1j * w) * (1 + s.Ti * 1j * w) * (1 + s.Td * 1j * w), ref, rtol=1e-9)
-    spec = figures_pid.pid_forms_spec(a)
+    spec = figures.pid_forms_spec(js_designs.pid_forms(a))
     valid(spec)
     mags = [t for t in spec["data"] if t["yaxis"] == "y"]
     for t in mags[:3]:                                          # what is drawn: the same curve three times
@@ -57,28 +58,28 @@ def test_converted_forms_have_one_frequency_response():
 
 def test_same_numbers_in_another_form_is_another_controller():
     a = analysis("pid", Kp=18.0, Ki=300.0, Kd=0.02)
-    std = figures_pid.pid_forms(a).standard
-    w = figures_pid.forms_omega(figures_pid.pid_forms(a))
-    wrong = figures_pid.frequency_response(figures_pid.same_numbers(std), w)
+    std = js_designs.pid_forms(a).standard
+    w = forms_omega(js_designs.pid_forms(a))
+    wrong = frequency_response(same_numbers(std), w)
     k, Ti, Td = std.k, std.Ti, std.Td                           # k(1 + Td/Ti) + k/(Ti s) + k Td s
     np.testing.assert_allclose(wrong, k * (1 + Td / Ti) + k / (Ti * 1j * w) + k * Td * 1j * w, rtol=1e-9)
     right = hand_parallel(18.0, 300.0, 0.02, w)
     assert np.max(np.abs(wrong / right - 1)) > 0.01             # they differ (here by T_d/T_i at mid band)
-    spec = figures_pid.pid_forms_spec(a)
+    spec = figures.pid_forms_spec(js_designs.pid_forms(a))
     red = [t for t in spec["data"] if t["name"].startswith("series with the standard's numbers") and t["yaxis"] == "y"]
     np.testing.assert_allclose(red[0]["y"], 20 * np.log10(np.abs(wrong)), rtol=1e-9)
 
 
 def test_complex_zeros_have_no_series_form_and_the_page_says_why():
     a = analysis("pid", Kp=5.0, Ki=300.0, Kd=0.1)               # T_i = 1/60 s < 4 T_d = 0.08 s
-    f = figures_pid.pid_forms(a)
+    f = js_designs.pid_forms(a)
     assert f.series is None
     with pytest.raises(ValueError) as info:
         PIDStandard(k=5.0, Ti=5.0 / 300.0, Td=0.1 / 5.0).to_series()
     assert f.refusal == str(info.value) and "complex" in f.refusal
-    text = figures_pid.pid_forms_table(a)
+    text = figures.pid_forms_table(js_designs.pid_forms(a))
     assert "does not exist" in text and f.refusal in text
-    spec = figures_pid.pid_forms_spec(a)
+    spec = figures.pid_forms_spec(js_designs.pid_forms(a))
     valid(spec)
     assert any("no series form" in n["text"] for n in spec["layout"]["annotations"])
     assert joint_step.quantity("ti_td_ratio", a, None) == pytest.approx((5.0 / 300.0) / (0.1 / 5.0), rel=1e-12)
@@ -86,9 +87,9 @@ def test_complex_zeros_have_no_series_form_and_the_page_says_why():
 
 def test_no_integral_no_standard_form():
     a = analysis("pid", Ki=0.0)
-    f = figures_pid.pid_forms(a)
+    f = js_designs.pid_forms(a)
     assert f.standard is None and f.series is None
-    valid(figures_pid.pid_forms_spec(a))
+    valid(figures.pid_forms_spec(js_designs.pid_forms(a)))
     assert joint_step.quantity("ti_td_ratio", a, None) is None
 
 
@@ -97,7 +98,7 @@ def test_no_integral_no_standard_form():
 def test_symmetric_optimum_phase_margin(factor):
     a0 = analysis("pid")
     act, J = a0.actuator, a0.loop.J_eff
-    so = figures_pid.symmetric_optimum_of(a0, factor)
+    so = js_designs.symmetric_optimum_of(a0, factor)
     # the plant really is K_v/(s(1 + T_1 s)) with K_v = K_m/(R B_eff), T_1 = J_eff/B_eff
     assert so.Kv == pytest.approx(act.Km / (act.R * act.B_eff), rel=1e-12)
     assert so.T1 == pytest.approx(J / act.B_eff, rel=1e-12)
@@ -116,7 +117,7 @@ def test_symmetric_optimum_phase_margin(factor):
 
 def test_symmetric_optimum_meets_the_lesson_exercise():
     le = LESSONS["pid"]
-    so = figures_pid.symmetric_optimum_of(analysis("pid"), 2.0)
+    so = js_designs.symmetric_optimum_of(analysis("pid"), 2.0)
     ex = next(e for e in le.exercises if e.check.quantity == "phase_margin")
     kp_step, ki_step = le.slider("Kp").step, le.slider("Ki").step
     Kp, Ki = round(so.parallel.Kp / kp_step) * kp_step, round(so.parallel.Ki / ki_step) * ki_step
@@ -125,11 +126,11 @@ def test_symmetric_optimum_meets_the_lesson_exercise():
 
 # --- anti-windup ------------------------------------------------------------------------------------
 def test_antiwindup_runs_are_the_experiments_own():
-    so = figures_pid.symmetric_optimum_of(analysis("pid"), 2.0)
+    so = js_designs.symmetric_optimum_of(analysis("pid"), 2.0)
     a = analysis("pid", Kp=so.parallel.Kp, Ki=so.parallel.Ki, Kd=0.0, step=30.0)
     runs = {kind: variants.simulation_of(a, replace(a.exp, antiwindup=kind), tuple(a.loops))   # as the view
             for kind in joint_step.ANTIWINDUP}
-    spec = figures_pid.antiwindup_spec(a, runs)
+    spec = figures.antiwindup_spec(plots.frame(a), plots.runs(a, runs), a.exp.antiwindup)
     valid(spec)
     for kind in ("clamp", "backcalc"):                         # independent path: run_joint_step
         direct = joint_step.run_joint_step(replace(a.exp, antiwindup=kind)).metrics
@@ -173,7 +174,7 @@ def sorted_c(z):
 @pytest.mark.parametrize("values", [{}, {"wn_des": 120.0, "zeta_des": 1.0, "obs_factor": 2.0, "Q_omega": 1.0}])
 def test_pole_map_is_eig_of_the_designed_loops(values):
     a = analysis("state-space", **values)
-    ds = figures_pid.designs(a)
+    ds = js_designs.designs(a)
     A, B = hand_model(a)
     # compared as characteristic polynomials: a double pole (ζ = 1) is only known to √ε
     for kind, d in ds.items():
@@ -197,7 +198,7 @@ def test_pole_map_is_eig_of_the_designed_loops(values):
     np.testing.assert_allclose(ctrl.Ad[0], Ad, rtol=1e-9, atol=1e-12)
     z = np.linalg.eigvals(Ad - np.outer(ctrl.L[0], [1.0, 0.0]))
     np.testing.assert_allclose(sorted_c(np.exp(obs * T)), sorted_c(z), rtol=1e-9)
-    spec = figures_pid.pole_map_spec(ds)
+    spec = figures.pole_map_spec(plots.pole_map(ds))
     valid(spec)
     drawn = sorted_c(np.concatenate([np.asarray(t["x"]) + 1j * np.asarray(t["y"]) for t in spec["data"]]))
     allp = sorted_c(np.concatenate([d.poles for d in ds.values()] + [obs]))
@@ -206,7 +207,7 @@ def test_pole_map_is_eig_of_the_designed_loops(values):
 
 def test_lqr_lesson_zeta_is_the_lqr_design():
     a = analysis("state-space", Q_theta=5000.0)
-    p = figures_pid.designs(a)["lqr"].poles
+    p = js_designs.designs(a)["lqr"].poles
     z = -p.real / np.abs(p)
     assert joint_step.quantity("zeta", a, None) == pytest.approx(float(z[0]), rel=1e-9)
     assert z[0] > 1 / math.sqrt(2)                              # the LQR's damping floor with Q_ω = 0
@@ -215,9 +216,9 @@ def test_lqr_lesson_zeta_is_the_lqr_design():
 def test_state_space_comparison_runs_each_design():
     a = analysis("state-space")
     s = joint_step.simulate_analysis(a)
-    ds = figures_pid.designs(a)
+    ds = js_designs.designs(a)
     runs = {k: s if k == a.exp.controller else variants.simulation_of(a, d.exp, tuple(d.loops)) for k, d in ds.items()}
-    spec = figures_pid.state_space_spec(a, ds, runs)
+    spec = figures.state_space_spec(plots.frame(a), plots.runs(a, runs), a.exp.controller)
     valid(spec)
     for kind, r in runs.items():
         assert r.metrics["stable"]
@@ -230,16 +231,16 @@ def test_state_space_comparison_runs_each_design():
 
 def test_same_numbers_gap_is_what_the_figure_says():
     a = analysis("pid", Kp=12.0, Ki=400.0, Kd=0.07)
-    f = figures_pid.pid_forms(a)
-    w = figures_pid.forms_omega(f)
+    f = js_designs.pid_forms(a)
+    w = forms_omega(f)
     k, Ti, Td = f.standard.k, f.standard.Ti, f.standard.Td
     D = k * (1 + 1 / (Ti * 1j * w) + Td * 1j * w)
     W = k / (Ti * 1j * w) * (1 + Ti * 1j * w) * (1 + Td * 1j * w)
-    gap_db, gap_deg = figures_pid.same_numbers_gap(f.standard, w)
+    gap_db, gap_deg = same_numbers_gap(f.standard, w)
     assert gap_db == pytest.approx(np.max(np.abs(20 * np.log10(np.abs(W / D)))), rel=1e-9)
     assert gap_deg == pytest.approx(np.max(np.abs(np.degrees(np.angle(W / D)))), rel=1e-9)
     assert gap_db > 1.0                                         # visible: T_d/T_i ≈ 0.19 at these gains
-    spec = figures_pid.pid_forms_spec(a)
+    spec = figures.pid_forms_spec(js_designs.pid_forms(a))
     assert any(figures.fmt(gap_db) + " dB" in n["text"] for n in spec["layout"]["annotations"])
 
 
