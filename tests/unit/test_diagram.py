@@ -1,4 +1,4 @@
-"""The block diagram of the loop (app/ui/figures_diagram.py, view "block_diagram"): which blocks,
+"""The block diagram of the loop (app/figures/diagram.py, view "block_diagram"): which blocks,
 labels and paths each controller structure has — the course's PD law with velocity feedback
 (−K_d θ̇ from the tachometer), PD and PID on the error, PID with −K_d θ̇, state feedback with
 and without an observer — the drive's ±v_max saturation and d entering through r in every one,
@@ -302,7 +302,8 @@ def test_the_figure_does_not_change_when_a_slider_moves(lessons, lesson_id):
     view.linear(b)
     assert view.sends == 1
     assert client.gui.handle._plotly_json_str == first
-    assert figures.to_json(block_diagram_spec(structure_of(a, view.adjustable))) == figures.to_json(block_diagram_spec(structure_of(b, view.adjustable)))
+    drawn = [figures.to_json(block_diagram_spec(structure_of(x, view.adjustable))) for x in (a, b)]
+    assert drawn[0] == drawn[1]
 
 
 def test_the_figure_changes_with_the_structure(lessons):

@@ -53,7 +53,7 @@ MOTOR_CASES = [dict(), dict(L=0.02), dict(L=1e-4), dict(L=0.85e-3), dict(Bm=0.0)
 # --- lesson "actuated-joint": the motor models --------------------------------------------
 @pytest.mark.parametrize("values", MOTOR_CASES)
 def test_fast_comparison_equals_compare_motor_models(lessons, values):
-    """figures_joint.motor_comparison is the analysis function, faster: same grids, same numbers
+    """joint_step.motor.motor_comparison is the analysis function, faster: same grids, same numbers
     (rtol 1e-6 on the step, 1e-9 dB / deg on the Bode, exact poles and verdict)."""
     a = analysis(lessons["actuated-joint"], **values)
     fast = motor.motor_comparison(a.actuator, a.exp.J_eff)

@@ -10,6 +10,11 @@ its DC motors simulated and compared with the course's linear single-joint model
     quantities  the named numbers exercises check
     lesson      a lesson's request at slider values, and the values of an analysis
     run         one run as `armlab run joint-step` prints it
+    loops       the loops beside the analysed one (the other PD structure, gains held), the
+                course's error formulas
+    designs     the state-space designs compared, the PID's forms, the symmetric optimum
+    motor       the full motor model against the reduced one
+    plots       the analysis and runs as the data the figures draw (app.figures.data)
 
 TYPE is this experiment behind the protocol of app.experiments.base.
 """
