@@ -1,4 +1,4 @@
-"""The block diagram of the loop (app/ui/figures_diagram.py, view "block_diagram"): which blocks,
+"""The block diagram of the loop (app/figures/diagram.py, view "block_diagram"): which blocks,
 labels and paths each controller structure has — the course's PD law with velocity feedback
 (−K_d θ̇ from the tachometer), PD and PID on the error, PID with −K_d θ̇, state feedback with
 and without an observer — the drive's ±v_max saturation and d entering through r in every one,
@@ -17,7 +17,8 @@ from app.lessons import VIEW_NAMES, load_lessons
 from app.experiments import joint_step
 from app import figures
 from app.figures import diagram as fd
-from app.figures.diagram import RAD, Structure, block_diagram_spec, structure_of
+from app.figures.diagram import RAD, Structure, block_diagram_spec
+from app.experiments.joint_step.plots import structure as structure_of
 from app.ui.views import PLOTS, VIEWS, ViewContext
 from app.ui.views.diagram import BlockDiagramView
 
@@ -304,7 +305,8 @@ def test_the_figure_does_not_change_when_a_slider_moves(lessons, lesson_id):
     view.linear(b)
     assert view.sends == 1
     assert client.gui.handle._plotly_json_str == first
-    assert figures.to_json(fd.diagram_spec(a, view.adjustable)) == figures.to_json(fd.diagram_spec(b, view.adjustable))
+    drawn = [figures.to_json(block_diagram_spec(structure_of(x, view.adjustable))) for x in (a, b)]
+    assert drawn[0] == drawn[1]
 
 
 def test_the_figure_changes_with_the_structure(lessons):
