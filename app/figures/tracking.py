@@ -32,7 +32,7 @@ def _rows(n: int, gap: float = 0.06) -> list[list[float]]:
     return [[1.0 - (i + 1) * h - i * gap, 1.0 - i * (h + gap)] for i in range(n)]
 
 
-def _stacked_axes(joints, ylabel: str, duration: float) -> dict:
+def _stacked_axes(joints, ylabel: str, duration: float, **y) -> dict:
     """One row per joint sharing the time axis (x, x2, …: all time axes, the last one labelled)."""
     layout = {}
     n = len(joints)
@@ -41,19 +41,23 @@ def _stacked_axes(joints, ylabel: str, duration: float) -> dict:
         last = i == n - 1
         layout[f"xaxis{sx}"] = _axis("t [s]" if last else "", anchor=f"y{sx}", range=[0, duration],
                                      showticklabels=last, **({} if i == 0 else {"matches": "x"}))
-        layout[f"yaxis{sx}"] = _axis(f"joint {k}: {ylabel}", domain=dom, nticks=5)
+        layout[f"yaxis{sx}"] = _axis(ylabel.format(k=k), domain=dom, nticks=5, **y)
     return layout
 
 
+FLOOR_MRAD = 1e-4     # |e| below 0.1 µrad is drawn at this floor of the log axis
+
+
 def tracking_error_spec(runs: list[Run], joints: tuple[int, ...], duration: float,
-                        title: str = "Tracking error e = q* − q at the link") -> dict:
-    """e(t) of each shown joint [mrad], one row per joint, one curve per run."""
+                        title: str = "Tracking error |e| = |q* − q| at the link (log scale)") -> dict:
+    """|e(t)| of each shown joint [mrad] on a log axis (errors orders of magnitude apart on one
+    chart), one row per joint, one curve per run."""
     data, notes = [], []
     for r in runs:
         ts = r.t
         for i in range(len(joints)):
             sx = "" if i == 0 else str(i + 1)
-            e = 1000.0 * np.asarray(r.error[:, i], float)
+            e = np.maximum(1000.0 * np.abs(np.asarray(r.error[:, i], float)), FLOOR_MRAD)
             ok = np.isfinite(e)
             t_i, e_i = _thin(ts[ok], e[ok])
             data.append({"type": "scatter", "x": t_i, "y": e_i, "mode": "lines", "name": r.name,
@@ -62,7 +66,7 @@ def tracking_error_spec(runs: list[Run], joints: tuple[int, ...], duration: floa
                          "xaxis": f"x{sx}", "yaxis": f"y{sx}"})
         if not r.stable:
             notes.append(_note(f"{r.name}: UNSTABLE — {r.reason or 'it diverges'}", y=0.98 - 0.07 * len(notes)))
-    layout = {"title": title, **_stacked_axes(joints, "e [mrad]", duration), "annotations": notes,
+    layout = {"title": title, **_stacked_axes(joints, "|e{k}| [mrad]", duration, type="log"), "annotations": notes,
               "margin": {"l": 70, "r": 16, "t": 76, "b": 46}}
     return _spec(data, layout)
 
@@ -86,7 +90,7 @@ def xi2_parts_spec(t: np.ndarray, parts: dict[str, np.ndarray], joints: tuple[in
                                   "dash": "dash" if name == "own inertia" else "solid"},
                          "xaxis": f"x{sx}", "yaxis": f"y{sx}"})
     layout = {"title": "What ξ₂ cancels: the parts of r d_k along q*(t)",
-              **_stacked_axes(joints, f"[{unit}]", duration), "margin": {"l": 70, "r": 16, "t": 76, "b": 46}}
+              **_stacked_axes(joints, f"joint {{k}} [{unit}]", duration), "margin": {"l": 70, "r": 16, "t": 76, "b": 46}}
     return _spec(data, layout)
 
 

@@ -134,8 +134,21 @@ class TrackReadoutView(View, _Comparison):
         return ("J_eff that ξ₁ uses = scale × mean over the joint ranges, kg·m² motor side — "
                 + "; ".join(parts) + ". In brackets: J_m + r² d_kk(q) at the start pose.")
 
+    def _gains(self, a: Analysis) -> str:
+        exp, cols = a.exp, self.columns()
+        volts = exp.mode == "voltage"
+        unit = ("V/rad", "V·s/rad") if volts else ("N·m/rad", "N·m·s/rad")
+        out = []
+        for k, c in zip(self.joints, cols):
+            act = exp.robot.actuators[c]
+            line = f"joint {k}: K_p = {fmt(exp.Kp[c])} {unit[0]}, K_d = {fmt(exp.Kd[c])} {unit[1]}"
+            if volts:
+                line += f", R B_eff/K_m = {fmt(act.R * act.B_eff / act.Km)} V·s/rad"
+            out.append(line)
+        return "Gains (ζ = 1 on the worst-case J_eff): " + "; ".join(out) + "."
+
     def linear(self, a: Analysis) -> None:
-        self._set("… simulating\n\n" + self._inertia(a))
+        self._set("… simulating\n\n" + self._gains(a) + "\n\n" + self._inertia(a))
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         cols = self.columns()
@@ -146,7 +159,7 @@ class TrackReadoutView(View, _Comparison):
                                     tuple(m["max_error"][c] for c in cols), tuple(m["final_error"][c] for c in cols),
                                     max(m["peak_voltage"]) if "peak_voltage" in m else None, sim.us_per_step,
                                     bool(m["stable"]), bool(m["saturated"])))
-        self._set(ft.tracking_table(rows, self.joints) + "\n\n" + self._inertia(a) +
+        self._set(ft.tracking_table(rows, self.joints) + "\n\n" + self._gains(a) + "\n\n" + self._inertia(a) +
                   "\n\nµs / step: the controller's own wall-clock time per control step on this server.")
 
     def remove(self) -> None:
