@@ -9,7 +9,7 @@ client that speaks viser's protocol, app/ui/wsclient.py, in a process of its own
 - inside the session: slider → linear figures sent (root loci, Bode, prediction, readout), the
   simulation, the drawing of its results;
 - baseline, measured in the same run: the page's computation called directly in one thread,
-  without a server or a pool (joint_step.analyse, the page's simulation and every variant its views
+  without a server or a pool (the experiment's analysis, the page's simulation and every variant its views
   draw, the step / locus / Bode figures), so the ratio says what the server and the pool change;
 - a class: --students students (processes) dragging their slider at once (each one's round
   trips), with the simulation pool and without.
@@ -37,8 +37,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from app.experiments import joint_step
 from app.experiments.joint_step import plots  # noqa: E402
+from app.experiments.registry import get  # noqa: E402
 from app import figures  # noqa: E402
 from app.ui.server import LabServer  # noqa: E402
 from app.headless.wsclient import LabClient  # noqa: E402
@@ -79,7 +79,31 @@ def values_for(spec, n: int) -> list[float]:
     return out
 
 
-BASELINE = "baseline: analysis, every simulation, 4 figures, one thread"
+BASELINE = "baseline: analysis, every simulation, main figures, one thread"
+
+
+def baseline_figures(experiment: str, a, s, lesson) -> None:
+    """The main figures of a page, drawn directly: joint-step's step response, root loci, Bode
+    and readout; joint-track's tracking error, parts of ξ₂ and table (their computations cold)."""
+    if experiment == "joint-step":
+        for fig in (figures.step_response_spec(plots.step_plot(a, s)),
+                    figures.root_locus_spec(plots.locus_plot(a, "Kp")),
+                    figures.root_locus_spec(plots.locus_plot(a, "Kd")), figures.bode_spec(a.bode, a.stable)):
+            figures.to_json(fig)
+        figures.readout(plots.readout(a, s))
+        return
+    from app.experiments.joint_track import parts
+    from app.figures import tracking as ft
+
+    parts._CACHE.clear()
+    cols = [k - 1 for k in lesson.scenario.shown_joints]
+    run = ft.Run("this page", s.t, s.result.error[:, cols])
+    p = parts.xi2_parts(a.exp)
+    te = parts.table_errors(a.exp)
+    for fig in (ft.tracking_error_spec([run], lesson.scenario.shown_joints, float(s.t[-1])),
+                ft.xi2_parts_spec(p.t, {k: v[:, cols] for k, v in p.parts.items()}, lesson.scenario.shown_joints, 1.0),
+                ft.table_error_spec(te.sizes, te.worst, None, None)):
+        figures.to_json(fig)
 
 
 def cold() -> None:
@@ -89,8 +113,11 @@ def cold() -> None:
     from app.experiments.joint_step import analysis as js_analysis
     from app.page import variants
 
+    from app.experiments.joint_track import parts
+
     js_analysis._locus.cache_clear()
     clear_caches()
+    parts._CACHE.clear()
     variants.RESULTS.clear()
 
 
@@ -151,16 +178,13 @@ def server_side(lesson_id: str | None, slider: str, n: int, sim_processes: int |
             values[spec.name] = v * spec.scale
             variants.RESULTS.clear()
             t0 = time.perf_counter()
-            exp = joint_step.from_lesson(lesson, values)
-            a = joint_step.analyse(exp)
-            s = joint_step.simulation(a, *variants.run(exp))
+            etype = get(lesson.scenario.experiment)
+            exp = etype.from_lesson(lesson, values)
+            a = etype.analyse(exp)
+            s = etype.simulation(a, *variants.run(exp))
             for job in {variants.key(*j): j for view in views for j in view.variants(a)}.values():
                 variants.run(*job)
-            for fig in (figures.step_response_spec(plots.step_plot(a, s)),
-                        figures.root_locus_spec(plots.locus_plot(a, "Kp")),
-                        figures.root_locus_spec(plots.locus_plot(a, "Kd")), figures.bode_spec(a.bode, a.stable)):
-                figures.to_json(fig)
-            figures.readout(plots.readout(a, s))
+            baseline_figures(etype.name, a, s, lesson)
             times.append(time.perf_counter() - t0)
         out[BASELINE] = times
     return out

@@ -1,5 +1,8 @@
 """Simulator speed: µs per simulated step and wall time of 2 s at 1 kHz (PID, voltage mode),
-beside a bare pinocchio loop (PD torque + aba + semi-implicit Euler) run in the same process.
+beside a bare pinocchio loop (PD torque + aba + semi-implicit Euler) run in the same process;
+then joint-track on the PUMA 560 (qz → qs, T_move 1 s + 1 s, voltage mode) under PD, computed
+torque with Newton–Euler online and computed torque from a 200-point table, against the same
+bare loop over the same number of steps.
 
     python bench/sim.py [--repeat 5]
 
@@ -50,6 +53,16 @@ def ours(robot, steps: int) -> float:
     return time.perf_counter() - t0
 
 
+def joint_track(controller: str, **kw) -> tuple[float, int]:
+    """Seconds and steps of one joint-track run on the PUMA (resolved beforehand, not timed)."""
+    from app.experiments.joint_track import load, resolve, simulate
+
+    exp, loops = resolve(load("puma560", controller=controller, duration=1.0, **kw))
+    t0 = time.perf_counter()
+    res, _ = simulate(exp, loops)
+    return time.perf_counter() - t0, len(res.t) - 1
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=5)
@@ -62,6 +75,15 @@ def main() -> None:
         b = min(bare_loop(robot, steps) for _ in range(args.repeat))
         o = min(ours(robot, steps) for _ in range(args.repeat))
         print(f"{name:<10}{b / steps * 1e6:>14.2f}{o / steps * 1e6:>14.2f}{o / b:>8.2f}{o * 1e3:>16.1f}")
+    print(f"\njoint-track, puma560 qz → qs (2 s at 1 kHz, voltage mode)\n"
+          f"{'controller':<26}{'bare µs/step':>14}{'ours µs/step':>14}{'ratio':>8}{'run (ms)':>12}")
+    puma = load_robot("puma560")
+    for label, controller, kw in (("pd", "pd", {}), ("computed torque, online", "computed-torque", {}),
+                                  ("computed torque, table 200", "computed-torque", {"lut": 200})):
+        joint_track(controller, **kw)  # warm up
+        o, steps = min(joint_track(controller, **kw) for _ in range(args.repeat))
+        b = min(bare_loop(puma, steps) for _ in range(args.repeat))
+        print(f"{label:<26}{b / steps * 1e6:>14.2f}{o / steps * 1e6:>14.2f}{o / b:>8.2f}{o * 1e3:>12.1f}")
 
 
 if __name__ == "__main__":

@@ -127,3 +127,21 @@ def test_table_error_falls_as_one_over_n_squared():
     te = table_errors(exp, (21, 41, 81, 161))
     ratios = te.worst[:-1] / te.worst[1:]
     assert np.all((ratios > 3.3) & (ratios < 4.8)), ratios
+
+
+def test_table_error_is_the_lookup_tables_own_miss():
+    """parts.table_errors interpolates all instants at once: the same numbers as the controller's
+    LookupTable.torque, instant by instant, against rnea."""
+    from app.control.inverse_dynamics import LookupTable
+    from app.experiments.joint_track.simulate import motion
+
+    exp = TRACK.analyse(TRACK.from_lesson(LESSONS["computed-torque"], LESSONS["computed-torque"].initial_values())).exp
+    model = exp.robot.variant()
+    ref, _, t_end = motion(exp)
+    table = LookupTable(model, ref, 20, t_end=t_end)
+    t = np.linspace(0, t_end, 1000)
+    Q, QD, QDD = ref.sample_many(t)
+    data = model.model.createData()
+    miss = max(np.max(np.abs(table.torque(ti, None, None, None) - pin.rnea(model.model, data, q, qd, qdd)))
+               for ti, q, qd, qdd in zip(t, Q, QD, QDD))
+    assert table_errors(exp, (20,)).worst[0] == pytest.approx(miss, rel=1e-9)

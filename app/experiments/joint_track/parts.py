@@ -27,7 +27,7 @@ from app.experiments.joint_track.spec import JointTrack
 
 PART_NAMES = ("own inertia", "coupling", "Coriolis and centrifugal", "gravity")
 TABLE_SIZES = (5, 10, 20, 50, 100, 200, 500, 1000)
-_GRID = 2000          # instants at which a table is compared with Newton–Euler
+_GRID = 1000          # instants at which a table is compared with Newton–Euler
 _SAMPLES = 400        # instants at which the parts are drawn
 
 
@@ -122,7 +122,8 @@ def _table_errors(sizes: tuple[int, ...], exp: JointTrack) -> TableErrors:
     per_joint = []
     for n in sizes:
         table = LookupTable(model, ref, n, t_end=t_end)
-        approx = np.array([table.torque(ti, None, None, None) for ti in t])
+        # LookupTable.torque's linear interpolation, for every instant at once
+        approx = np.column_stack([np.interp(t, table.times, table.table[:, k]) for k in range(model.nq)])
         per_joint.append(np.max(np.abs(approx - exact), axis=0))
     per_joint = np.array(per_joint)
     return TableErrors(sizes, per_joint.max(axis=1), per_joint)

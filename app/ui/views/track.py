@@ -60,7 +60,7 @@ class _Comparison:
         return [k - 1 for k in self.joints]
 
 
-class TrackingErrorView(PlotView, _Comparison):
+class TrackingErrorView(_Comparison, PlotView):
     title = "Tracking error"
 
     def __init__(self, ctx: ViewContext):
@@ -112,7 +112,7 @@ class TableErrorView(PlotView):
         self.show(ft.table_error_spec(te.sizes, te.worst, n, current))
 
 
-class TrackReadoutView(View, _Comparison):
+class TrackReadoutView(_Comparison, View):
     """The runs side by side (errors of the shown joints, peak voltage, the controller's cost per
     step) and the inertia ξ₁ assumes."""
 
