@@ -32,10 +32,10 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from latex2mathml.converter import convert as _latex_to_mathml
 
 from app import LESSONS_DIR, ROOT
 from app.experiments.registry import TYPES
+from app.mathml import MathError, markdown_with_mathml  # noqa: F401  (re-exported)
 
 # The views a lesson may ask for; app/ui/views/ implements exactly these (a unit test checks).
 VIEW_NAMES = ("arm", "step_response", "root_locus_kp", "root_locus_kd", "bode", "readout", "exercise")
@@ -195,58 +195,6 @@ def chapter_key(chapter: str) -> tuple:
     head, *rest = chapter.split(".")
     return ({"I": 1, "II": 2, "III": 3}[head], *map(int, rest))
 
-
-# --- math ----------------------------------------------------------------------------------
-_MATH_RE = re.compile(r"(?<!\\)\$\$(.+?)(?<!\\)\$\$|(?<!\\)\$(?!\$)(.+?)(?<!\\)\$", re.S)
-_CODE_RE = re.compile(r"```.*?```|`[^`\n]*`", re.S)
-# Characters Markdown would read inside MathML text (the converter leaves letters and some
-# punctuation bare): written as character references, they reach the browser unchanged.
-_MD_SPECIAL = {c: f"&#{ord(c)};" for c in "*_~`[]\\|<>$"}
-
-
-class MathError(ValueError):
-    """Unbalanced $ or LaTeX that latex2mathml refuses; offset = index in the text."""
-
-    def __init__(self, message: str, offset: int):
-        super().__init__(message)
-        self.offset = offset
-
-
-def _mathml(latex: str, display: bool) -> str:
-    html = _latex_to_mathml(latex.strip(), display="block" if display else "inline")
-    return re.sub(r">([^<]+)<", lambda m: ">" + "".join(_MD_SPECIAL.get(c, c) for c in m.group(1)) + "<",
-                  html.replace("\n", ""))
-
-
-def markdown_with_mathml(text: str) -> str:
-    """Markdown with $…$ (inline) and $$…$$ (display) LaTeX replaced by MathML; code spans
-    and blocks are left alone, \\$ is a dollar sign. Raises MathError."""
-    out, pos = [], 0
-    for code in list(_CODE_RE.finditer(text)) + [None]:
-        end = code.start() if code else len(text)
-        out.append(_convert_math(text[pos:end], pos))
-        if code:
-            out.append(code.group(0))
-            pos = code.end()
-    return "".join(out)
-
-
-def _convert_math(text: str, base: int) -> str:
-    out, pos = [], 0
-    for m in _MATH_RE.finditer(text):
-        out.append(text[pos:m.start()])
-        latex, display = (m.group(1), True) if m.group(1) is not None else (m.group(2), False)
-        try:
-            out.append(_mathml(latex, display))
-        except Exception as exc:  # latex2mathml raises its own exception types
-            raise MathError(f"LaTeX {latex.strip()!r} cannot be converted: {exc}", base + m.start()) from None
-        pos = m.end()
-    rest = text[pos:]
-    stray = re.search(r"(?<!\\)\$", rest)
-    if stray:
-        raise MathError("unbalanced $ (write \\$ for a dollar sign)", base + pos + stray.start())
-    out.append(rest)
-    return "".join(out).replace("\\$", "$")
 
 
 # --- YAML with line numbers ----------------------------------------------------------------

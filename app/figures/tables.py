@@ -12,7 +12,7 @@ from app.analysis.routh import RouthResult
 from app.figures.common import GREEN, RED, _complex, fmt
 from app.figures.data import MotorReadout, PIDForms, Readout, SymmetricOptimum
 from app.figures.motion import J_SCALE, J_UNIT
-from app.lessons import Lesson, markdown_with_mathml
+from app.mathml import markdown_with_mathml
 
 
 _SYM = {key: markdown_with_mathml(tex) for key, tex in {
@@ -175,7 +175,7 @@ def motor_readout(m: MotorReadout) -> str:
     return "\n".join(lines)
 
 
-def _given(lesson: Lesson, name: str, value) -> str:
+def _given(lesson, name: str, value) -> str:
     """"K_p = 40" for a slider, "Controller: pd" for a choice."""
     if isinstance(value, str):
         label = next((c.label for c in lesson.choices if c.name == name), name)
@@ -183,7 +183,7 @@ def _given(lesson: Lesson, name: str, value) -> str:
     return f"{lesson.slider(name).symbol} = {fmt(value / lesson.slider(name).scale)}"
 
 
-def exercises(lesson: Lesson, states) -> list[tuple[str, bool]]:
+def exercises(lesson, states) -> list[tuple[str, bool]]:
     """Per exercise (app.page.exercises.evaluate's states): Markdown — the question and where
     the current run stands — and whether the run meets it."""
     out = []
