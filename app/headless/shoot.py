@@ -57,7 +57,7 @@ def _session_of(lab, before: set, timeout: float = 10.0):
 def _wait_arm_at_rest(session, timeout: float = 30.0) -> None:
     """Wait until the arm's replay holds its end pose (no pose sent for longer than the hold at
     the start), so the picture shows where the motion ends."""
-    from app.ui.scene import HOLD_START_S
+    from app.ui.timeline import HOLD_START_S
 
     replays = [v.replay for v in session.views if hasattr(v, "replay")]
     if not replays:

@@ -1,5 +1,6 @@
 """The 3D arm of one browser: primitive shapes under one frame per link, posed from pinocchio's
-forward kinematics (a few µs), and a replay thread that plays a simulated q(t) in real time.
+forward kinematics (a few µs); a translucent ghost of the same arm (the reference pose q*(t));
+the end effector's path. The replay clock that poses them is in app.ui.timeline.
 
 Posing sets each link frame's position/orientation directly (two small messages per link that
 moved), instead of re-running a URDF loader's kinematics per frame.
@@ -15,21 +16,18 @@ were ~40 % of a PUMA frame). No environment map: a hemisphere light fills instea
 from __future__ import annotations
 
 import math
-import threading
-import time
-from typing import Callable, ContextManager
 
 import numpy as np
 import pinocchio as pin
 
 from app.physics.robot import Robot
 
-REPLAY_FPS = 40.0          # pose updates per second during a replay (≥ 30 asked)
-HOLD_START_S = 0.6         # the arm rests at the start pose before each replay …
-HOLD_END_S = 1.2           # … and at the end pose after it
-LABEL_EVERY = 4            # the clock label changes at REPLAY_FPS / 4 (text costs the browser more)
-REPLAYS = 8                # then it stays at the end pose (an idle tab costs nothing)
-FIRST_FRAME_DELAY_S = 0.05 # the first pose of a replay waits this long (> viser's 1/60 s batch)
+GHOST_RGB = (110, 160, 235)  # the reference pose's ghost: one light colour …
+GHOST_OPACITY = 0.28         # … translucent, casting and receiving no shadow
+TRACE_POINTS = 300           # the end effector's path is thinned to about this many points
+TRACE_RGB = (232, 89, 12)    # the simulated path (solid) …
+TRACE_REF_RGB = (150, 185, 240)  # … and the reference's (lighter, dashed: every other segment)
+TRACE_PX = 3.0               # line thickness, screen pixels
 _MOVED = 5e-4              # a link is re-sent when an entry of its pose (m, or rotation) changed
                            # by more: 0.5 mm, well under a pixel at the zoom that frames an arm
 
@@ -59,22 +57,28 @@ def _z_to(axis: np.ndarray) -> np.ndarray:
 
 
 class ArmScene:
-    """The robot's primitive visuals under `root`, in one scene (a client's scene: per student)."""
+    """The robot's primitive visuals under `root`, in one scene (a client's scene: per student).
 
-    def __init__(self, scene, robot: Robot, joint: int, root: str = "/armlab/arm",
-                 visits: tuple[np.ndarray, ...] = ()):
-        """visits: other poses the motion reaches (e.g. a lesson's target pose): the camera
-        frames them too, so that the arm stays in view all along."""
-        self.robot, self.joint, self.root = robot, joint, root
+    ghost=True: the same shapes in one translucent colour (GHOST_RGB, GHOST_OPACITY), without
+    shadows, lights, joint ring or label: the arm at its reference pose, beside the real one."""
+
+    def __init__(self, scene, robot: Robot, joint: int | None, root: str = "/armlab/arm",
+                 visits: tuple[np.ndarray, ...] = (), ghost: bool = False):
+        """joint: the 0-based joint that gets the orange ring (None: no ring). visits: other
+        poses the motion reaches (e.g. a lesson's target pose): the camera frames them too, so
+        that the arm stays in view all along."""
+        self.robot, self.joint, self.root, self.ghost = robot, joint, root, ghost
         self._visits = visits
         self._scene = scene
-        # lights only: viser's default environment map (an HDR image) cost SwiftShader ~3.5 s of
-        # the page's main thread after the first connect, and shading with it every frame; a
-        # hemisphere light gives the same soft fill (compared on screenshots)
-        scene.configure_default_lights(enabled=True, cast_shadow=False)
-        scene.configure_environment_map(hdri=None)
-        self._handles = [scene.add_light_hemisphere(f"{root}-fill", sky_color=(255, 255, 255),
-                                                    ground_color=(120, 120, 130), intensity=1.6)]
+        self._handles = []
+        if not ghost:
+            # lights only: viser's default environment map (an HDR image) cost SwiftShader ~3.5 s
+            # of the page's main thread after the first connect, and shading with it every frame;
+            # a hemisphere light gives the same soft fill (compared on screenshots)
+            scene.configure_default_lights(enabled=True, cast_shadow=False)
+            scene.configure_environment_map(hdri=None)
+            self._handles.append(scene.add_light_hemisphere(f"{root}-fill", sky_color=(255, 255, 255),
+                                                            ground_color=(120, 120, 130), intensity=1.6))
         self._frames: dict[str, object] = {}
         self._last: dict[str, np.ndarray] = {}
         q = robot.q_home()
@@ -86,8 +90,12 @@ class ArmScene:
         for i, v in enumerate(robot.visuals):
             name = f"{root}/{v.link}/shape{i}"
             pos, wxyz = v.origin[:3, 3], _wxyz(v.origin[:3, :3])
-            kw = dict(position=pos, wxyz=wxyz, color=_rgb(v.rgba),
-                      opacity=None if v.rgba[3] >= 1 else float(v.rgba[3]))
+            if ghost:
+                kw = dict(position=pos, wxyz=wxyz, color=GHOST_RGB, opacity=GHOST_OPACITY,
+                          cast_shadow=False, receive_shadow=False)
+            else:
+                kw = dict(position=pos, wxyz=wxyz, color=_rgb(v.rgba),
+                          opacity=None if v.rgba[3] >= 1 else float(v.rgba[3]))
             if v.shape == "box":
                 h = scene.add_box(name, dimensions=tuple(v.size), **kw)
             elif v.shape == "cylinder":
@@ -95,6 +103,9 @@ class ArmScene:
             else:
                 h = scene.add_icosphere(name, radius=v.size[0], **kw)
             self._handles.append(h)
+        self.label = None
+        if ghost:
+            return
         self._ring(scene, poses)
         pts = self._corners()
         self._label_at = np.array([*(pts.min(axis=0) + pts.max(axis=0))[:2] / 2, pts[:, 2].max() + 0.06])
@@ -104,6 +115,8 @@ class ArmScene:
 
     def _ring(self, scene, poses) -> None:
         """A translucent orange ring on the stepped joint's axis (in its child link's frame)."""
+        if self.joint is None:
+            return
         model = self.robot.model
         j = self.joint + 1
         axis = _AXIS_OF.get(model.joints[j].shortname())
@@ -133,6 +146,10 @@ class ArmScene:
             self._last[link] = T.copy()
             sent += 1
         return sent
+
+    def frame_position(self, link: str) -> np.ndarray:
+        """The world position of a link's frame as last sent (for tests)."""
+        return self._last[link][:3, 3].copy()
 
     def extent(self) -> tuple[np.ndarray, float]:
         """(centre, radius) of a sphere around every shape at the current pose, for the camera
@@ -176,74 +193,57 @@ def frame_camera(camera, centre: np.ndarray, radius: float, fov: float, aspect: 
     camera.look_at = tuple(centre)
 
 
-class Replay:
-    """Plays the last simulation's q(t) on an ArmScene at real time, REPLAY_FPS poses a second:
-    rest at the start, play, rest at the end, REPLAYS times. play() replaces the motion at once
-    (the newest simulation wins); stop() ends the thread."""
+def thinned(n: int, at_most: int = TRACE_POINTS) -> np.ndarray:
+    """At most `at_most` indices of 0 … n−1, evenly spread, the first and the last included."""
+    if n <= at_most:
+        return np.arange(n)
+    return np.unique(np.linspace(0, n - 1, at_most).round().astype(int))
 
-    def __init__(self, arm: ArmScene, atomic: Callable[[], ContextManager], name: str = "armlab-replay"):
-        self.arm = arm
-        self._atomic = atomic
-        self._lock = threading.Lock()
-        self._wake = threading.Event()
-        self._track = None
-        self._stopped = False
-        self.frames = 0                      # pose updates sent (for tests and the benchmark)
-        self.thread = threading.Thread(target=self._run, name=name, daemon=True)
-        self.thread.start()
 
-    def play(self, t: np.ndarray, Q: np.ndarray, label: Callable[[int], str] | None = None) -> None:
-        if len(t) == 0:
-            return
-        with self._lock:
-            self._track = (np.asarray(t), np.asarray(Q), label)
-            self._wake.set()
+class Trace:
+    """The end effector's path over the simulated run (a solid polyline, TRACE_RGB) and the
+    reference's path (lighter, dashed: every other segment drawn), thinned to TRACE_POINTS.
+    show() replaces both with each new simulation."""
 
-    def stop(self, timeout: float = 2.0) -> None:
-        with self._lock:
-            self._stopped = True
-            self._wake.set()
-        if threading.current_thread() is not self.thread:
-            self.thread.join(timeout)
+    def __init__(self, scene, robot: Robot, root: str = "/armlab/trace"):
+        self._scene, self.robot, self.root = scene, robot, root
+        self._handles: list = []
+        self.points = np.zeros((0, 3))        # the simulated path as sent (thinned)
+        self.ref_points = np.zeros((0, 3))    # the reference's
+        self.indices = np.zeros(0, dtype=int)
 
-    def _run(self) -> None:
-        while True:
-            self._wake.wait()
-            with self._lock:
-                if self._stopped:
-                    return
-                track, self._track = self._track, None
-                self._wake.clear()
-            if track is not None:
-                self._play(*track)
+    def path(self, Q: np.ndarray, indices: np.ndarray) -> np.ndarray:
+        """End-effector positions at the rows `indices` of Q; rows that are not finite (an
+        unstable run) are left out."""
+        pts = [self.robot.ee_position(Q[i]) for i in indices if np.all(np.isfinite(Q[i]))]
+        pts = np.array(pts, dtype=float).reshape(-1, 3)
+        return pts[np.all(np.isfinite(pts), axis=1)]
 
-    def _frame(self, Q: np.ndarray, i: int, label, with_label: bool = True) -> None:
-        with self._atomic():
-            self.arm.show(Q[i])
-            if label is not None and with_label:
-                self.arm.label.text = label(i)
-        self.frames += 1
+    def show(self, Q: np.ndarray, Q_ref: np.ndarray | None = None) -> None:
+        self.clear()
+        self.indices = thinned(len(Q))
+        self.points = self.path(Q, self.indices)
+        self.ref_points = self.path(Q_ref, self.indices) if Q_ref is not None else np.zeros((0, 3))
+        if len(self.points) >= 2:
+            seg = np.stack([self.points[:-1], self.points[1:]], axis=1)
+            self._handles.append(self._scene.add_line_segments(
+                f"{self.root}/sim", seg.astype(np.float32), TRACE_RGB, thickness=TRACE_PX,
+                thickness_units="screen"))
+        if len(self.ref_points) >= 2:
+            seg = np.stack([self.ref_points[:-1], self.ref_points[1:]], axis=1)[::2]   # dashes
+            seg = seg[np.linalg.norm(seg[:, 1] - seg[:, 0], axis=1) > 1e-6]   # a reference at rest: none
+            if len(seg):
+                self._handles.append(self._scene.add_line_segments(
+                    f"{self.root}/ref", seg.astype(np.float32), TRACE_REF_RGB, thickness=TRACE_PX,
+                    thickness_units="screen"))
 
-    def _play(self, t: np.ndarray, Q: np.ndarray, label) -> None:
-        """Returns as soon as a new track or stop() arrives."""
-        period = 1.0 / REPLAY_FPS
-        if self._wake.wait(FIRST_FRAME_DELAY_S):
-            return
-        for _ in range(REPLAYS):
-            self._frame(Q, 0, label)
-            if self._wake.wait(HOLD_START_S):
-                return
-            start = time.monotonic()
-            n = 0
-            while True:
-                elapsed = time.monotonic() - start
-                i = min(int(np.searchsorted(t, elapsed)), len(t) - 1)
-                last = i == len(t) - 1
-                self._frame(Q, i, label, with_label=last or n % LABEL_EVERY == 0)
-                if last:
-                    break
-                n += 1
-                if self._wake.wait(max(0.0, start + n * period - time.monotonic())):
-                    return
-            if self._wake.wait(HOLD_END_S):
-                return
+    def clear(self) -> None:
+        for h in self._handles:
+            try:
+                h.remove()
+            except Exception:  # the client may already be gone
+                pass
+        self._handles.clear()
+
+    def remove(self) -> None:
+        self.clear()

@@ -29,7 +29,7 @@ from app.page import variants
 from app.experiments.registry import get as experiment_type
 from app import figures
 from app.ui import scene
-from app.ui.views import PLOTS, VIEWS, View, ViewContext
+from app.ui.views import PLOTS, VIEWS, PlotView, View, ViewContext
 
 log = logging.getLogger("armlab.ui")
 # A student who leaves while their arm is being posed: the last frames go nowhere, as expected.
@@ -275,6 +275,8 @@ class Session:
             batch.cancel()                                # no-ops once they ran
         t2 = time.perf_counter()
         self._sim_seconds = 0.5 * self._sim_seconds + 0.5 * (t2 - t1)
+        for view in self._views:          # the replay rewinds: the plots drawn next carry the cursor at 0
+            view.new_run()
         with batch.drawing():
             for view in self._views:
                 view.simulated(a, s)
@@ -357,7 +359,8 @@ class Session:
 
         ctx = ViewContext(self.client, lesson, controls, plot_tab, on_camera=self._frame_camera,
                           simulation_is_slow=lambda: self._sim_seconds > SLOW_SIMULATION_S,
-                          set_values=lambda values: self.set_values(lesson.id, values))
+                          set_values=lambda values: self.set_values(lesson.id, values),
+                          show_time=self._show_time)
         # plots in the lesson's order (the first one alone on top), then the rest
         for name in plots + [v for v in lesson.views if v not in PLOTS]:
             self._views.append(VIEWS[name](ctx))
@@ -419,6 +422,13 @@ class Session:
         self.values[spec.name] = value
         self.inbox.post_values(lesson_id, self.values)
 
+    def _show_time(self, t: float | None, send: bool = True) -> None:
+        """The time the arm shows: every plot with time axes moves its cursor there (the replay
+        thread calls this, throttled; app/ui/timeline.py)."""
+        for view in list(self._views):
+            if isinstance(view, PlotView) and view.time_axes:
+                view.cursor(t, send)
+
     def _frame_camera(self, arm: scene.ArmScene) -> None:
         cam = self.client.camera
         try:
@@ -435,9 +445,10 @@ class Session:
         scene.frame_camera(cam, centre, radius, fov, max(0.3, w / max(h, 1)))
 
     def _teardown_lesson(self) -> None:
-        for view in self._views:
+        for view in self._views:          # every thread stops before any element goes
             with contextlib.suppress(Exception):
                 view.close()
+        for view in self._views:
             with contextlib.suppress(Exception):
                 view.remove()
         for h in reversed(self._lesson_handles):

@@ -16,7 +16,7 @@ import pytest
 from app.lessons import load_lessons
 from app.physics.robot import load_robot
 from app.headless import browser as B
-from app.ui.scene import HOLD_END_S, HOLD_START_S
+from app.ui.timeline import HOLD_END_S, HOLD_START_S
 from app.ui.views import PLOTS
 
 from .conftest import wait_ready

@@ -20,6 +20,8 @@ from app import ROOT
 from app.analysis import linear
 from app.ui.server import LabServer, PortInUse
 from app.ui.session import STORAGE_KEY
+from app.ui.timeline import TIME_LABEL
+from app.ui.views.base import CURSOR_NAME
 
 from .conftest import free_port, wait_until
 
@@ -38,6 +40,17 @@ def trace(fig: dict, name: str) -> tuple[np.ndarray, np.ndarray]:
     return arr(t["x"]), arr(t["y"])
 
 
+def without_cursor(plots: dict) -> dict:
+    """The figures without the time cursor (it follows each page's own replay clock)."""
+    out = {}
+    for title, fig in plots.items():
+        layout = dict(fig.get("layout", {}))
+        if "shapes" in layout:
+            layout["shapes"] = [s for s in layout["shapes"] if s.get("name") != CURSOR_NAME]
+        out[title] = {**fig, "layout": layout}
+    return out
+
+
 def test_page_is_served_on_the_asked_port(lab):
     assert lab.host == "127.0.0.1"
     with urllib.request.urlopen(lab.url, timeout=10) as r:
@@ -49,7 +62,7 @@ def test_two_sessions_are_independent(connect):
     a, sa = connect()
     b, sb = connect()
     assert sa is not sb
-    b_plots, b_run = json.dumps(b.plots(), sort_keys=True), b.run()
+    b_plots, b_run = json.dumps(without_cursor(b.plots()), sort_keys=True), b.run()
 
     a.set_slider("K_p", 35.0)
     a.wait_status(2)
@@ -57,7 +70,7 @@ def test_two_sessions_are_independent(connect):
     assert "K_p = 35" in next(k for k in a.plots() if k.startswith("Root locus against K_d"))
     time.sleep(0.5)  # B would have had time to receive anything A caused
     assert sb.values["Kp"] == 20.0 and b.run() == b_run == 1
-    assert json.dumps(b.plots(), sort_keys=True) == b_plots
+    assert json.dumps(without_cursor(b.plots()), sort_keys=True) == b_plots
     assert "K_p = 20" in next(k for k in b.plots() if k.startswith("Root locus against K_d"))
 
 
@@ -167,7 +180,8 @@ def test_lesson_picker_previous_next_and_memory(connect, lab):
     assert a.state.storage[STORAGE_KEY] == ids[1]
     assert a.find("Lesson", "Dropdown").value == lab.lessons[ids[1]].label
     labels = {e.props.get("label") for e in a.state.elements.values() if "Slider" in e.type}
-    assert labels == {s.label for s in lab.lessons[ids[1]].sliders}
+    timeline = {TIME_LABEL} if "arm" in lab.lessons[ids[1]].views else set()   # the replay's time slider
+    assert labels == {s.label for s in lab.lessons[ids[1]].sliders} | timeline
     a.click("◀ Previous")
     wait_until(lambda: sa.lesson.id == ids[0] and sa.run >= 3, what="previous lesson")
     run0 = sa.run
@@ -274,7 +288,7 @@ def test_simulations_in_worker_processes_give_the_same_page(lesson, monkeypatch)
                 value = round(spec.clamp(spec.initial + 3 * spec.step) / spec.scale, 9)
                 c.set_slider(spec.label, value)
                 c.wait_status(2, timeout=60)
-                out[procs] = c.plots()
+                out[procs] = without_cursor(c.plots())
                 assert session.shown_values[spec.name] == pytest.approx(value * spec.scale)
                 assert session.errors == 0
         finally:

@@ -6,9 +6,14 @@ A view is asked once per computation for the `variants(a)` it will draw (extra s
 then told twice: `linear(a)` when the linear analysis is ready (at once), `simulated(a, s)`
 when the simulations are (a moment later). Plots are re-sent only when their
 JSON changed (plotly figures travel whole).
+
+A plot whose x axes include time (`time_axes`, e.g. ("x", "x2")) shows a vertical cursor at
+the time the 3D arm shows: `cursor(t)` re-sends its last figure with one line per time axis
+(the replay throttles the calls; app/ui/timeline.py).
 """
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 from typing import Callable, ContextManager
 
@@ -33,6 +38,9 @@ class ViewContext:
     on_camera: Callable[[scene.ArmScene], None] = lambda arm: None
     simulation_is_slow: Callable[[], bool] = lambda: True
     set_values: Callable[[dict], None] = lambda values: None   # move sliders (SI), recompute
+    # the time the arm shows [s] → the plots' time cursors; send=False: only remember it (the
+    # figures drawn next carry it)
+    show_time: Callable[[float | None, bool], None] = lambda t, send=True: None
 
 
 class View:
@@ -49,6 +57,10 @@ class View:
     def simulated(self, a: Analysis, s: Simulation) -> None:
         """The simulation of the same values is ready."""
 
+    def new_run(self) -> None:
+        """A new simulation is about to be drawn (before any view's simulated()): a view that
+        keeps a clock (the arm's replay) rewinds it here."""
+
     def close(self) -> None:
         """Stop what runs (threads); the client is gone or the lesson changes."""
 
@@ -56,9 +68,34 @@ class View:
         """Remove the elements from the page (lesson change)."""
 
 
+CURSOR_NAME = "armlab-time-cursor"
+CURSOR_LINE = {"color": "rgba(232, 89, 12, 0.85)", "width": 1.5}
+
+
+def with_cursor(spec: dict, t: float | None, axes: tuple[str, ...]) -> dict:
+    """`spec` with a vertical line at x = t on each of `axes` that its layout has (full height
+    of the axis' subplot), after its own shapes; unchanged when t is None."""
+    layout = spec.get("layout") or {}
+    if t is None or not axes:
+        return spec
+    lines = []
+    for ax in axes:
+        key = "xaxis" + ax[1:]
+        if key not in layout:
+            continue
+        y = layout[key].get("anchor") or "y" + ax[1:]
+        lines.append({"type": "line", "name": CURSOR_NAME, "xref": ax, "yref": f"{y} domain",
+                      "x0": float(t), "x1": float(t), "y0": 0, "y1": 1, "layer": "above",
+                      "line": CURSOR_LINE})
+    if not lines:
+        return spec
+    return {**spec, "layout": {**layout, "shapes": [*(layout.get("shapes") or []), *lines]}}
+
+
 class PlotView(View):
     title = ""
     CONFIG = {"displaylogo": False, "responsive": False}
+    time_axes: tuple[str, ...] = ()      # the x axes that are time [s] (they get the cursor)
 
     def __init__(self, ctx: ViewContext):
         self.client = ctx.client
@@ -66,11 +103,40 @@ class PlotView(View):
             self.handle = ctx.client.gui.add_plotly(figures.placeholder(self.title), aspect=PLOT_ASPECT,
                                                     config=self.CONFIG)
         self._json = None
+        self._plot_spec: dict | None = None       # the last figure shown, without the cursor
+        self._plot_cursor_t: float | None = None
+        self._plot_lock = threading.Lock()   # the worker draws, the replay thread moves the cursor
+        self._plot_removed = False
         self.sends = 0                       # figures actually sent (for tests / the benchmark)
+        self.cursor_sends = 0                # of which: re-sent for the cursor alone
 
     def show(self, spec: dict) -> bool:
         """Send the figure `spec` (figures.*_spec) unless the page already shows it. The JSON
         is written here, once (viser's figure setter would re-encode a plotly Figure twice)."""
+        with self._plot_lock:
+            self._plot_spec = spec
+            return self._plot_send()
+
+    def cursor(self, t: float | None, send: bool = True) -> bool:
+        """Move the time cursor to t [s] (None: remove it) and re-send the last figure (send=False:
+        only remember t for the next figure). No-op for a view without time axes."""
+        if not self.time_axes:
+            return False
+        with self._plot_lock:
+            self._plot_cursor_t = None if t is None else float(t)
+            if not send or self._plot_spec is None or self._plot_removed:
+                return False
+            if self._plot_send():
+                self.cursor_sends += 1
+                return True
+            return False
+
+    @property
+    def cursor_time(self) -> float | None:
+        return self._plot_cursor_t
+
+    def _plot_send(self) -> bool:
+        spec = with_cursor(self._plot_spec, self._plot_cursor_t, self.time_axes)
         text = figures.to_json({**spec, "config": self.CONFIG})
         if text == self._json:
             return False
@@ -80,6 +146,8 @@ class PlotView(View):
         return True
 
     def remove(self) -> None:
+        with self._plot_lock:
+            self._plot_removed = True
         self.handle.remove()
 
 

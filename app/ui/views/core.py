@@ -6,7 +6,7 @@ from typing import Callable
 
 from app.page import exercises
 from app import figures
-from app.ui import scene
+from app.ui import scene, timeline
 from app.experiments.joint_step import Analysis, Simulation, values_of
 from app.ui.views.base import PlotView, View, ViewContext
 
@@ -17,6 +17,7 @@ class StepResponseView(PlotView):
     waits for it and is drawn once, which halves the browser's work while a slider is dragged."""
 
     title = "Step response"
+    time_axes = ("x", "x2")
 
     def __init__(self, ctx: ViewContext):
         super().__init__(ctx)
@@ -51,31 +52,59 @@ class BodeView(PlotView):
         self.show(figures.bode_spec(a))
 
 
+def arm_label(s) -> Callable[[int], str]:
+    """The arm's clock label for row i of a simulation: the time, and θ − θ*(0⁻) of the stepped
+    joint when the simulation has one (joint-step: `s.theta`)."""
+    t = s.t
+    theta = getattr(s, "theta", None)
+    if theta is None:
+        return lambda i: f"t = {t[i]:.2f} s"
+    return lambda i: f"t = {t[i]:.2f} s · θ − θ*(0⁻) = {theta[i]:.3f} rad"
+
+
+def _ringed_joint(lesson, robot) -> int | None:
+    """The 0-based joint the lesson steps (it gets the ring), or None when it names none."""
+    j = getattr(lesson.scenario, "joint", None)
+    return j - 1 if isinstance(j, int) and 1 <= j <= robot.model.nv else None
+
+
 class ArmView(View):
-    """The arm in 3D, replaying each new simulation in real time."""
+    """The arm in 3D with the ghost of its reference pose and the end effector's path, replaying
+    each new simulation on a timeline (the "Motion" folder: play/pause, speed, time slider)."""
 
     def __init__(self, ctx: ViewContext):
         from app.physics.robot import load_robot
 
         robot = load_robot(ctx.lesson.robot)
-        self.joint = ctx.lesson.scenario.joint - 1
+        self.joint = _ringed_joint(ctx.lesson, robot)
         target = getattr(ctx.lesson.scenario, "target_pose", None)
         visits = (robot.poses[target],) if target in robot.poses else ()
         self.arm = scene.ArmScene(ctx.client.scene, robot, self.joint, visits=visits)
+        self.ghost = scene.ArmScene(ctx.client.scene, robot, None, root="/armlab/ghost", ghost=True)
+        self.trace = scene.Trace(ctx.client.scene, robot)
         ctx.on_camera(self.arm)
-        self.replay = scene.Replay(self.arm, ctx.client.atomic,
-                                   name=f"armlab-replay-{getattr(ctx.client, 'client_id', '?')}")
+        with ctx.controls():
+            self.controls = timeline.Controls(ctx.client.gui, duration=float(getattr(ctx.lesson.scenario, "duration", 1.0)))
+        self.replay = timeline.Replay(self.arm, ctx.client.atomic, ghost=self.ghost, controls=self.controls,
+                                      on_time=ctx.show_time,
+                                      name=f"armlab-replay-{getattr(ctx.client, 'client_id', '?')}")
+
+    def new_run(self) -> None:
+        self.replay.rewind()
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
-        t, theta = s.t, s.theta
-        label = lambda i: f"t = {t[i]:.2f} s · θ − θ*(0⁻) = {theta[i]:.3f} rad"  # noqa: E731
-        self.replay.play(t, s.q, label)
+        q_ref = s.result.q_ref
+        self.trace.show(s.q, q_ref)
+        self.replay.play(s.t, s.q, arm_label(s), Q_ref=q_ref)
 
     def close(self) -> None:
         self.replay.stop()
 
     def remove(self) -> None:
+        self.trace.remove()
+        self.ghost.remove()
         self.arm.remove()
+        self.controls.remove()
 
 
 class ReadoutView(View):

@@ -50,11 +50,13 @@ class _MotionPlot(PlotView):
 
 class JEffMotionView(_MotionPlot):
     title = "J_eff along the motion"
+    time_axes = ("x", "x2")
     build = staticmethod(fj.j_eff_motion_spec)
 
 
 class DisturbancePartsView(_MotionPlot):
     title = "Parts of d_k"
+    time_axes = ("x",)
     build = staticmethod(fj.disturbance_parts_spec)
 
 

@@ -37,6 +37,7 @@ def extra_simulation(a: Analysis, **changes) -> Simulation:
 # --- the two structures ----------------------------------------------------------------------
 class StructureCompareView(PlotView):
     title = "PD vs velocity feedback"
+    time_axes = ("x", "x2")
 
     def __init__(self, ctx: ViewContext):
         super().__init__(ctx)
@@ -66,6 +67,7 @@ class PoleZeroView(PlotView):
 # --- voltage ---------------------------------------------------------------------------------
 class VoltageView(PlotView):
     title = "Voltage"
+    time_axes = ("x",)
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         self.show(figures_pd.voltage_spec(a, s))
@@ -75,6 +77,7 @@ class FilterView(PlotView):
     """The run as set (noise, τ) over the same run with τ = 0: what the filter saves."""
 
     title = "Voltage · derivative filter"
+    time_axes = ("x",)
 
     def variants(self, a: Analysis) -> list:
         return [variants.variant(a, tau=0.0)] if a.loop.structure in ERROR_STRUCTURES and a.exp.tau > 0 else []
@@ -218,6 +221,7 @@ def _final_error(s: Simulation) -> float | None:
 
 class RampErrorView(PlotView):
     title = "Ramp error"
+    time_axes = ("x",)
 
     def variants(self, a: Analysis) -> list:
         return [variants.variant(a, reference="ramp")]

@@ -74,6 +74,7 @@ def _same_loops(a: Analysis, **changes) -> tuple:
 
 class AntiwindupView(PlotView):
     title = "Anti-windup"
+    time_axes = ("x", "x2")
 
     def variants(self, a: Analysis) -> list:
         return [_same_loops(a, antiwindup=kind) for kind in ANTIWINDUP if kind != a.exp.antiwindup]
@@ -91,6 +92,7 @@ def _designs(a: Analysis) -> dict:
 
 class StateSpaceCompareView(PlotView):
     title = "Three designs"
+    time_axes = ("x", "x2")
 
     def variants(self, a: Analysis) -> list:
         return [(d.exp, d.loops) for kind, d in _designs(a).items() if kind != a.exp.controller]
