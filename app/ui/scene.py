@@ -22,8 +22,8 @@ import pinocchio as pin
 
 from app.physics.robot import Robot
 
-GHOST_RGB = (110, 160, 235)  # the reference pose's ghost: one light colour …
-GHOST_OPACITY = 0.28         # … translucent, casting and receiving no shadow
+GHOST_RGB = (90, 145, 240)   # the reference pose's ghost: one light colour …
+GHOST_OPACITY = 0.3          # … translucent, casting and receiving no shadow
 TRACE_POINTS = 300           # the end effector's path is thinned to about this many points
 TRACE_RGB = (232, 89, 12)    # the simulated path (solid) …
 TRACE_REF_RGB = (150, 185, 240)  # … and the reference's (lighter, dashed: every other segment)
