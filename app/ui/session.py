@@ -445,9 +445,12 @@ class Session:
         scene.frame_camera(cam, centre, radius, fov, max(0.3, w / max(h, 1)))
 
     def _teardown_lesson(self) -> None:
-        for view in self._views:          # every thread stops before any element goes
+        for view in self._views:          # every thread stops before any element goes …
             with contextlib.suppress(Exception):
                 view.close()
+        for view in self._views:          # … and its last GUI updates have reached the page
+            if hasattr(view, "replay"):
+                view.replay.settle()
         for view in self._views:
             with contextlib.suppress(Exception):
                 view.remove()

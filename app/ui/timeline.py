@@ -37,6 +37,10 @@ FIRST_FRAME_DELAY_S = 0.05 # the first pose of a replay waits this long (> viser
 # Plotly.react in the browser (measured in tests/unit/test_timeline.py; see the report).
 CURSOR_PERIOD_S = 0.3      # while playing: ≤ 3.3 cursor updates a second per time plot
 SCRUB_PERIOD_S = 0.1       # while the time slider is dragged: ≤ 10 a second, the last one sent
+# viser's page applies the GUI updates of a message batch after the batch's removals: an update
+# that reaches the page with its element's removal is an error there. Before a lesson's elements
+# go, the session waits until the replay's last GUI update is this old.
+SETTLE_S = 0.25
 SPEEDS = {"×0.1": 0.1, "×0.25": 0.25, "×0.5": 0.5, "×1": 1.0}
 TIME_LABEL = "Time [s]"
 TIME_STEP_S = 0.01
@@ -161,10 +165,12 @@ class Controls:
         self.speed.on_update(guarded(lambda: replay.set_speed(SPEEDS.get(self.speed.value, 1.0))))
         self.slider.on_update(guarded(lambda: replay.scrub(float(self.slider.value))))
 
-    def set_playing(self, playing: bool) -> None:
-        if playing != self._playing:
-            self._playing = playing
-            self.button.label = PAUSE_LABEL if playing else PLAY_LABEL
+    def set_playing(self, playing: bool) -> bool:
+        if playing == self._playing:
+            return False
+        self._playing = playing
+        self.button.label = PAUSE_LABEL if playing else PLAY_LABEL
+        return True
 
     def set_duration(self, duration: float) -> None:
         top = _step_up(duration)
@@ -173,10 +179,12 @@ class Controls:
                 self.slider.value = 0.0
             self.slider.max = top
 
-    def set_time(self, t: float) -> None:
+    def set_time(self, t: float) -> bool:
         v = round(round(t / TIME_STEP_S) * TIME_STEP_S, 6)
-        if self.slider.value != v:
-            self.slider.value = v
+        if self.slider.value == v:
+            return False
+        self.slider.value = v
+        return True
 
     def remove(self) -> None:
         self.folder.remove()
@@ -222,6 +230,7 @@ class Replay:
         self._stopped = False
         self.frames = 0                 # pose updates sent (for tests and the benchmark)
         self.shown: tuple[float, int] | None = None   # (run time, row) last shown
+        self.gui_sent_at = -float("inf")   # when this replay last updated a GUI element (now())
         self.cursor = Throttle(self._send_time, now)
         if controls is not None:
             controls.bind(self)
@@ -401,13 +410,21 @@ class Replay:
         self.frames += 1
         self.shown = (position, i)
         if self.controls is not None and with_label and move_slider:
-            self.controls.set_time(position)
+            if self.controls.set_time(position):
+                self.gui_sent_at = self._now()
         self.cursor.offer(float(tr.t[i]), gap)
 
     def _send_time(self, t: float) -> None:
         if self._on_time is not None:
             self._on_time(t, True)
+            self.gui_sent_at = self._now()
 
     def _set_playing(self, playing: bool) -> None:
-        if self.controls is not None:
-            self.controls.set_playing(playing)
+        if self.controls is not None and self.controls.set_playing(playing):
+            self.gui_sent_at = self._now()
+
+    def settle(self) -> None:
+        """Once stopped: wait until the last GUI update is SETTLE_S old (see SETTLE_S)."""
+        left = SETTLE_S - (self._now() - self.gui_sent_at)
+        if left > 0:
+            time.sleep(left)
