@@ -44,7 +44,8 @@ SETTLE_S = 0.25
 SPEEDS = {"×0.1": 0.1, "×0.25": 0.25, "×0.5": 0.5, "×1": 1.0}
 TIME_LABEL = "Time [s]"
 TIME_STEP_S = 0.01
-PLAY_LABEL, PAUSE_LABEL = "▶ Play", "⏸ Pause"
+PLAY_LABEL, PAUSE_LABEL = "Play", "Pause"          # with viser's icons (⏸ has no glyph in the page's font)
+PLAY_ICON, PAUSE_ICON = "player-play", "player-pause"
 
 
 @dataclass
@@ -144,7 +145,7 @@ class Controls:
     def __init__(self, gui, duration: float = 1.0):
         self.folder = gui.add_folder("Motion")
         with self.folder:
-            self.button = gui.add_button(PAUSE_LABEL, hint="Play / pause the replay of the motion")
+            self.button = gui.add_button(PAUSE_LABEL, icon=PAUSE_ICON, hint="Play / pause the replay of the motion")
             self.speed = gui.add_dropdown("Speed", options=tuple(SPEEDS), initial_value="×1")
             self.slider = gui.add_slider(TIME_LABEL, min=0.0, max=_step_up(duration), step=TIME_STEP_S,
                                          initial_value=0.0, hint="Scrub the motion (pauses the replay)")
@@ -170,6 +171,7 @@ class Controls:
             return False
         self._playing = playing
         self.button.label = PAUSE_LABEL if playing else PLAY_LABEL
+        self.button.icon = PAUSE_ICON if playing else PLAY_ICON
         return True
 
     def set_duration(self, duration: float) -> None:

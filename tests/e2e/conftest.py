@@ -17,6 +17,11 @@ SCREENSHOTS = Path(os.environ.get("ARMLAB_SCREENSHOTS", Path(__file__).parent / 
 _HERE = Path(__file__).parent
 
 
+def pytest_configure(config):
+    # as in app/ui/session.py: the last frames of a student who just left go nowhere
+    config.addinivalue_line("filterwarnings", r"ignore:Queued a \w+ on a closed connection:UserWarning")
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if _HERE in Path(str(item.fspath)).parents:

@@ -11,7 +11,7 @@ import pytest
 
 from app.headless import browser as B
 from app.lessons import load_lessons
-from app.ui.timeline import TIME_LABEL, TIME_STEP_S
+from app.ui.timeline import PAUSE_LABEL, PLAY_LABEL, TIME_LABEL, TIME_STEP_S
 from app.ui.views.base import CURSOR_NAME
 
 from .conftest import wait_ready
@@ -64,7 +64,7 @@ def test_scrubbing_moves_arm_ghost_and_cursor(open_page, lab, screenshot_dir):
     arm_view = next(v for v in session.views if hasattr(v, "replay"))
     replay, robot = arm_view.replay, arm_view.arm.robot
     assert page.get_by_text("Motion").count() >= 1
-    assert page.get_by_role("button", name="⏸ Pause").count() == 1
+    assert page.get_by_role("button", name=PAUSE_LABEL).count() == 1
 
     # the biggest step (the forearm swings ~0.4 rad in ~0.3 s), then the time slider, by keyboard
     step = B.slider(page, lesson.slider("step").label)
@@ -115,7 +115,7 @@ def test_scrubbing_moves_arm_ghost_and_cursor(open_page, lab, screenshot_dir):
     assert t2 - t1 == pytest.approx(0.15, abs=2e-3)
     # the arrow keys moved the time slider only, never the 3D camera (SLIDER_KEYS_GUARD)
     assert page.evaluate(CAMERA_JS) == pytest.approx(cam0, abs=1e-9), "an arrow key on the time slider moved the camera"
-    assert page.get_by_role("button", name="▶ Play").count() == 1
+    assert page.get_by_role("button", name=PLAY_LABEL).count() == 1
 
     # paused: the page stays quiet (no pose, no chart redraw)
     calls0, frames0 = page.evaluate("() => window.__armlab.calls"), replay.frames
@@ -142,7 +142,8 @@ def test_scrubbing_moves_arm_ghost_and_cursor(open_page, lab, screenshot_dir):
     print(f"\nPlotly.react of the step response with the cursor moved: median {ms[len(ms) // 2]:.1f} ms, "
           f"max {ms[-1]:.1f} ms (SwiftShader)")
 
-    # ▶ Play resumes from the scrubbed time
-    page.get_by_role("button", name="▶ Play").click()
+    # Play resumes from the scrubbed time
+    page.get_by_role("button", name=PLAY_LABEL).click()
     _wait(lambda: replay.mode == "play" and replay.shown[0] > t2 + 0.05, what="play from the scrubbed time")
     assert session.errors == 0 and B.status_run(page) == run
+    replay.pause()
