@@ -51,11 +51,13 @@ class _MotionPlot(PlotView):
 
 class JEffMotionView(_MotionPlot):
     title = "J_eff along the motion"
+    time_axes = ("x", "x2")
     build = staticmethod(lambda a, s: figures.j_eff_motion_spec(*plots.j_eff_motion(a, s)))
 
 
 class DisturbancePartsView(_MotionPlot):
     title = "Parts of d_k"
+    time_axes = ("x",)
     build = staticmethod(lambda a, s: figures.disturbance_parts_spec(plots.joint_motion(a, s)))
 
 
