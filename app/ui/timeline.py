@@ -33,8 +33,10 @@ HOLD_END_S = 1.2           # … and at the end pose after it
 LABEL_EVERY = 4            # the clock label and the time slider change at REPLAY_FPS / 4
 REPLAYS = 8                # then it pauses at the end pose (an idle tab costs nothing)
 FIRST_FRAME_DELAY_S = 0.05 # the first pose of a replay waits this long (> viser's 1/60 s batch)
-# A cursor re-send is the whole figure: ~15–50 kB of JSON, ~0.5–2 ms to encode, and a
-# Plotly.react in the browser (measured in tests/unit/test_timeline.py; see the report).
+# A cursor re-send is the whole figure. Measured (the lessons' time plots, after their first
+# run): 7–55 kB of JSON, 0.1–0.4 ms median to encode and queue on the server; ~25 ms (max ~35)
+# of Plotly.react for the step response in SwiftShader Chromium (tests/e2e/test_timeline_e2e.py
+# prints it). ~3 a second per time plot keeps the page's main thread mostly free while playing.
 CURSOR_PERIOD_S = 0.3      # while playing: ≤ 3.3 cursor updates a second per time plot
 SCRUB_PERIOD_S = 0.1       # while the time slider is dragged: ≤ 10 a second, the last one sent
 # viser's page applies the GUI updates of a message batch after the batch's removals: an update
