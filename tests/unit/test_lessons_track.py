@@ -145,3 +145,10 @@ def test_table_error_is_the_lookup_tables_own_miss():
     miss = max(np.max(np.abs(table.torque(ti, None, None, None) - pin.rnea(model.model, data, q, qd, qdd)))
                for ti, q, qd, qdd in zip(t, Q, QD, QDD))
     assert table_errors(exp, (20,)).worst[0] == pytest.approx(miss, rel=1e-9)
+
+
+def test_feedforward_lesson_says_where_the_drive_saturates():
+    """The text: a move shorter than about 1.1 s saturates the 40 V drive, a longer one does not."""
+    assert "about 1.1 s" in LESSONS["feedforward"].body
+    assert run("feedforward", T_move=1.0)[1].metrics["saturated"]
+    assert not run("feedforward", T_move=1.15)[1].metrics["saturated"]
