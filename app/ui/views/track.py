@@ -7,13 +7,13 @@ and PD + ξ₁ + ξ₂); each runs with the page's other values (payload, table,
 own controller drawn bold."""
 from __future__ import annotations
 
-import dataclasses
 from typing import Callable
 
 import numpy as np
 
 from app.experiments.joint_track import Analysis, Simulation
 from app.experiments.joint_track.parts import table_errors, xi2_parts
+from app.experiments.joint_track.simulate import motion
 from app.figures import tracking as ft
 from app.figures.common import BLUE, GREY, ORANGE, fmt
 from app.page import variants
@@ -52,8 +52,7 @@ class _Comparison:
 
     def runs(self, a: Analysis, s: Simulation) -> list[tuple[object, Simulation, bool]]:
         """(request, simulation, is the page's own run), the page's own last (drawn on top)."""
-        out = [(dataclasses.replace(a.exp, controller=c), variants.simulation_of(a, *variants.variant(a, controller=c)),
-                False) for c in self.controllers if c != a.exp.controller]
+        out = [(job[0], variants.simulation_of(a, *job), False) for job in self.variants(a)]
         return out + [(a.exp, s, True)]
 
     def columns(self) -> list[int]:
@@ -79,11 +78,6 @@ class TrackingErrorView(_Comparison, PlotView):
         self.show(ft.tracking_error_spec(runs, self.joints, float(s.t[-1]) if len(s.t) else 1.0))
 
 
-def _duration(a: Analysis) -> float:
-    exp = a.exp
-    return exp.duration + (exp.T_move if exp.motion == "quintic" else 0.0)
-
-
 class Xi2PartsView(PlotView):
     title = "Parts of ξ₂"
 
@@ -98,7 +92,7 @@ class Xi2PartsView(PlotView):
         volts = a.exp.mode == "voltage"
         scale = p.volts_per_nm[cols] if volts else np.ones(len(cols))
         parts = {name: y[:, cols] * scale for name, y in p.parts.items()}
-        self.show(ft.xi2_parts_spec(p.t, parts, self.joints, _duration(a), unit="V" if volts else "N·m"))
+        self.show(ft.xi2_parts_spec(p.t, parts, self.joints, motion(a.exp)[1], unit="V" if volts else "N·m"))
 
 
 class TableErrorView(PlotView):
