@@ -20,6 +20,7 @@ for margins and times), never NaN.
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass
@@ -305,6 +306,24 @@ def critical_gain(loop: JointLoop, gain: str = "Kp") -> float | None:
     model, a lower bound for K_p in a reduced PID) — or None if there is none."""
     positive = [k for k, _ in axis_crossings(loop, gain) if k > 0]
     return min(positive) if positive else None
+
+
+def stable_intervals(loop: JointLoop, gain: str = "Kp") -> tuple[tuple[float, float], ...]:
+    """The ranges (lo, hi) of `gain` > 0, the other gains as in the loop, over which the closed
+    loop is stable; hi may be math.inf. The jω crossings split the positive axis; each piece is
+    tested (Routh) at one gain inside it, and touching stable pieces are joined. Reduced PD: one
+    range (0, ∞); the full model (with L): (0, K_crit); a reduced PID: (K_p,min, ∞)."""
+    cuts = sorted({k for k, _ in axis_crossings(loop, gain) if k > 0})
+    edges = [0.0, *cuts, math.inf]
+    out: list[list[float]] = []
+    for lo, hi in zip(edges, edges[1:]):
+        inside = 0.5 * (lo + hi) if math.isfinite(hi) else (2.0 * lo if lo > 0 else 1.0)
+        if is_stable(dataclasses.replace(loop, **{gain: inside})):
+            if out and out[-1][1] == lo:
+                out[-1][1] = hi
+            else:
+                out.append([lo, hi])
+    return tuple((float(lo), float(hi)) for lo, hi in out)
 
 
 # --- tuning (reduced model) ------------------------------------------------------------------

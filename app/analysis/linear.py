@@ -32,6 +32,7 @@ from app.analysis.joint_loop import (
     plant_disturbance,
     reduction_check,
     routh,
+    stable_intervals,
     zero_of_pd,
     zeta_wn,
     dominant_pole,
@@ -57,5 +58,5 @@ __all__ = [
     "closed_loop_disturbance", "closed_loop_poles", "closed_loop_reference", "critical_gain", "damping",
     "eps_pos", "eps_vel", "is_stable", "kd_for_critical_damping", "kp_for_critical_damping", "open_loop",
     "plant", "plant_disturbance", "prediction", "reduction_check", "root_locus", "root_locus_kd",
-    "root_locus_kp", "routh", "routh_array", "step_metrics", "zero_of_pd", "zeta_wn", "dominant_pole",
+    "root_locus_kp", "routh", "routh_array", "stable_intervals", "step_metrics", "zero_of_pd", "zeta_wn", "dominant_pole",
 ]

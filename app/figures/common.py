@@ -18,6 +18,7 @@ import numpy as np
 import plotly.graph_objects as go
 
 BLUE, ORANGE, GREY, RED, GREEN = "#1f5fbf", "#e8590c", "#868e96", "#d6336c", "#2b8a3e"
+PURPLE = "#7048e8"    # the full motor model (with L) where it is drawn beside the reduced one
 FONT = {"family": "Inter, Segoe UI, Helvetica, Arial, sans-serif", "size": 13, "color": "#222"}
 _TEMPLATE = {"layout": {"colorway": [BLUE, ORANGE, GREEN, RED, GREY], "hovermode": "closest"}}
 _AXIS = {"showgrid": True, "gridcolor": "#e9ecef", "zeroline": False, "linecolor": "#adb5bd",

@@ -49,6 +49,11 @@ class Run:
     def stable(self) -> bool:
         return bool(self.metrics.get("stable", True))
 
+    @property
+    def settled(self) -> bool:
+        """The run's verdict (app.analysis.settling) is "settled": it has step metrics."""
+        return bool(self.metrics.get("settled", self.stable))
+
 
 @dataclass(frozen=True, eq=False)
 class StepPlot:
@@ -99,6 +104,30 @@ class LocusPlot:
     stable: bool
     others: tuple[tuple[str, float], ...]
     held: tuple[tuple[str, float], ...] = ()
+    full: "ModelStability | None" = None        # the same loop with L, drawn over it (dashed)
+    full_locus: linear.RootLocus | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class ModelStability:
+    """The loop under one motor model — "reduced" (L = 0, the course's model) or "full" (with the
+    armature inductance L [H], as the robot is simulated): its characteristic polynomial (highest
+    power first), its Routh test, the ranges (lo, hi) of `gain` (the other gains as set; hi may be
+    inf) over which it is stable, the gains where poles cross the jω axis, (K, ω ≥ 0), and the
+    gain's current value."""
+
+    model: str
+    L: float
+    poly: np.ndarray
+    routh: linear.RouthResult
+    gain: str
+    value: float
+    intervals: tuple[tuple[float, float], ...]
+    crossings: tuple[tuple[float, float], ...]
+
+    @property
+    def stable(self) -> bool:
+        return self.routh.stable
 
 
 @dataclass(frozen=True, eq=False)

@@ -3,8 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.figures.common import BLUE, GREY, RED, _axis, _note, _spec, figure, fmt
+from app.figures.common import BLUE, GREY, PURPLE, RED, _axis, _note, _spec, figure, fmt
 from app.figures.data import LocusPlot
+from app.figures.tables import ranges_text
 
 
 _GAIN_TEXT = {"Kp": ("K_p", "V/rad"), "Kd": ("K_d", "V·s/rad"), "Ki": ("K_i", "V/(rad·s)")}
@@ -39,16 +40,19 @@ def root_locus_spec(p: LocusPlot) -> dict:
                      "name": "jω crossing", "marker": {"symbol": "diamond", "size": 9, "color": RED},
                      "customdata": np.array([k for k, _ in cross for _ in (1, 2)]),
                      "hovertemplate": f"{_GAIN_TEXT[gain][0]} = %{{customdata:.3g}}<extra>stability limit</extra>"})
+    full_cross = _full_model(p, data)
     poles = p.poles
     data.append({"type": "scatter", "x": poles.real, "y": poles.imag, "mode": "markers",
                  "name": poles_name, "marker": {"symbol": "x", "size": 14, "color": RED,
                                                      "line": {"width": 1.5, "color": "white"}},
                  "hovertemplate": "s = %{x:.4g} %{y:+.4g}j<extra>current pole</extra>"})
-    pts = np.concatenate([poles, rl.start, rl.ends, [1j * w for _, w in cross]])
+    pts = np.concatenate([poles, rl.start, rl.ends, [1j * w for _, w in cross + full_cross]])
     R = 1.35 * max(float(np.max(np.abs(pts))) if pts.size else 1.0, 1e-6)
     notes = []
     if not p.stable:
         notes.append(_note("current setting: UNSTABLE (a pole in the right half plane)"))
+    if p.full is not None:
+        notes.append(_note(_full_note(p), y=0.98 - 0.07 * len(notes), color=PURPLE if p.full.stable else RED))
     others = ", ".join(f"{_GAIN_TEXT[g][0]} = {fmt(v)}" for g, v in p.others)
     layout = {
         "title": f"Root locus against {_GAIN_TEXT[gain][0]} ({others})",
@@ -68,6 +72,35 @@ def root_locus_spec(p: LocusPlot) -> dict:
     }
     layout["annotations"][-1]["yanchor"] = "bottom"
     return _spec(data, layout)
+
+
+def _full_model(p: LocusPlot, data: list[dict]) -> list[tuple[float, float]]:
+    """The same locus with the motor's inductance L (dashed), its jω crossings marked; returns
+    those crossings (K > 0, ω > 0). Its electrical pole starts far left, off the chart."""
+    if p.full is None or p.full_locus is None:
+        return []
+    rl, sym = p.full_locus, _GAIN_TEXT[p.gain][0]
+    for j in range(rl.loci.shape[1]):
+        z = rl.loci[:, j]
+        data.append({"type": "scatter", "x": z.real, "y": z.imag, "mode": "lines", "name": "with L (as simulated)",
+                     "legendgroup": "full", "showlegend": j == 0,
+                     "line": {"color": PURPLE, "width": 1.5, "dash": "dash"}, "customdata": rl.gains,
+                     "hovertemplate": f"with L: {sym} = %{{customdata:.3g}}<br>s = %{{x:.3g}} %{{y:+.3g}}j<extra></extra>"})
+    cross = [(k, w) for k, w in p.full.crossings if k > 0 and w > 0]
+    if cross:
+        data.append({"type": "scatter", "x": np.zeros(2 * len(cross)),
+                     "y": np.array([s * w for _, w in cross for s in (1, -1)]), "mode": "markers",
+                     "name": "jω crossing with L", "marker": {"symbol": "diamond-open", "size": 11, "color": PURPLE,
+                                                             "line": {"width": 2}},
+                     "customdata": np.array([k for k, _ in cross for _ in (1, 2)]),
+                     "hovertemplate": f"with L: {sym} = %{{customdata:.3g}}<extra>stability limit</extra>"})
+    return cross
+
+
+def _full_note(p: LocusPlot) -> str:
+    """What the full model says of the gain: its stable range, and where the page is."""
+    f = p.full
+    return f"with L = {fmt(1000 * f.L)} mH: stable for {ranges_text(f)} — here {'stable' if f.stable else 'UNSTABLE'}"
 
 
 def root_locus(p: LocusPlot):

@@ -10,7 +10,7 @@ from app.analysis import linear
 from app.analysis.joint_loop import REDUCTION_LIMIT
 from app.analysis.routh import RouthResult
 from app.figures.common import GREEN, RED, _complex, fmt
-from app.figures.data import MotorReadout, PIDForms, Readout, SymmetricOptimum
+from app.figures.data import ModelStability, MotorReadout, PIDForms, Readout, SymmetricOptimum
 from app.figures.motion import J_SCALE, J_UNIT
 from app.mathml import markdown_with_mathml
 
@@ -36,6 +36,8 @@ def readout(r: Readout) -> str:
             return pending
         if not sm.get("stable", True):
             return "unstable"
+        if key != "peak_voltage" and not sm.get("settled", True):
+            return "not settled"
         v = sm.get(key)
         return (pct if key == "overshoot_pct" else fmt)(None if v is None else scale * v, unit=unit)
 
@@ -59,6 +61,9 @@ def readout(r: Readout) -> str:
     lines = [table, "", f"Closed-loop poles: {poles} rad/s."]
     if not r.stable:
         lines.append("**The linear model is unstable** for these gains.")
+    if sm is not None and not sm.get("settled", True):
+        lines.append(f"**Simulated robot: {sm.get('verdict_text', 'not settled')}** — a run that has not "
+                     "settled has no overshoot, settling time or final error.")
     lines.append(f"Load on the joint at the target: d₀ = {fmt(r.d0)} N·m (gravity); simulated "
                  f"ε is θ* − θ at the end of the run.")
     return "\n".join(lines)
@@ -100,8 +105,56 @@ def routh_markdown(c: np.ndarray, r: RouthResult, model: str) -> str:
     verdict = ("**stable**: every condition holds" if r.stable else
                f"**not stable**: {r.rhp_roots} root(s) in the right half plane" if r.rhp_roots else
                "**marginal**: a root on the imaginary axis")
-    return "\n".join([f"Characteristic polynomial ({model} model, coefficients a_n … a_0):",
+    name = model if " " in model else f"{model} model"
+    return "\n".join([f"Characteristic polynomial ({name}, coefficients a_n … a_0):",
                       "", f"{_poly_text(c)}", "", *rows, "", f"Routh: {verdict}."])
+
+
+_GAIN_SYMBOL = {"Kp": ("K_p", "V/rad"), "Kd": ("K_d", "V·s/rad"), "Ki": ("K_i", "V/(rad·s)")}
+
+
+def _model_name(m: ModelStability) -> str:
+    return "reduced (L = 0)" if m.model == "reduced" else f"full (L = {fmt(1000 * m.L)} mH)"
+
+
+def ranges_text(m: ModelStability) -> str:
+    sym, unit = _GAIN_SYMBOL[m.gain]
+    if not m.intervals:
+        return f"no {sym} > 0"
+    parts = []
+    for lo, hi in m.intervals:
+        if math.isinf(hi):
+            parts.append(f"every {sym} > 0" if lo == 0 else f"{sym} > {fmt(lo)}")
+        else:
+            parts.append(f"{sym} < {fmt(hi)}" if lo == 0 else f"{fmt(lo)} < {sym} < {fmt(hi)}")
+    return " or ".join(parts) + f" {unit}"
+
+
+def _crossing_text(m: ModelStability) -> str:
+    cross = [(k, w) for k, w in m.crossings if k > 0 and w > 0]
+    return ", ".join(f"±{fmt(w)}j rad/s at {_GAIN_SYMBOL[m.gain][0]} = {fmt(k)}" for k, w in cross) or "—"
+
+
+def stability_markdown(models: tuple[ModelStability, ...]) -> str:
+    """Markdown table: per motor model, the range of the gain over which the loop is stable, where
+    its poles cross the jω axis, and the verdict at the gain's current value."""
+    sym = _GAIN_SYMBOL[models[0].gain][0]
+    rows = [f"| model | stable for | poles on the jω axis | at {sym} = {fmt(models[0].value)} |",
+            "|---|---|---|---|"]
+    for m in models:
+        verdict = (f'<span style="color:{GREEN}">stable</span>' if m.stable
+                   else f'<span style="color:{RED}">**unstable**</span>')
+        rows.append(f"| {_model_name(m)} | {ranges_text(m)} | {_crossing_text(m)} | {verdict} |")
+    return "\n".join(rows)
+
+
+def stability_panel(models: tuple[ModelStability, ...]) -> str:
+    """The Routh panel: the course's reduced model, then the same loop with the inductance L as the
+    robot is simulated, and the ranges of the gain over which each is stable."""
+    names = {"reduced": "the course's reduced model, L = 0",
+             "full": f"full model, L = {fmt(1000 * models[-1].L)} mH, as simulated"}
+    parts = [routh_markdown(m.poly, m.routh, names[m.model]) for m in models]
+    return "\n\n".join([*parts, stability_markdown(models)])
 
 
 def pid_forms_table(f: PIDForms) -> str:

@@ -46,8 +46,10 @@ def step_response_spec(p: StepPlot) -> dict:
         if not stale:
             m = s.metrics
             if not s.stable:
-                notes.append(_note("simulated robot: UNSTABLE — " + (s.reason or "it diverges"),
-                                   y=0.90 if notes else 0.98))
+                notes.append(_note("simulated robot: UNSTABLE — " + _why(s), y=0.90 if notes else 0.98))
+            elif not s.settled:
+                notes.append(_note("simulated robot: not settled within the run — no step metrics",
+                                   y=0.90 if notes else 0.98, color=ORANGE))
             elif m.get("saturated"):
                 notes.append(_note(f"the drive saturated for {1000 * m['saturated_time']:.0f} ms: "
                                    f"the linear model does not hold there", y=0.90 if notes else 0.98,
@@ -135,11 +137,19 @@ DESIGN_NAME = {"state_feedback": "pole placement", "observer": "observer-based",
 DESIGN_STYLE = {"state_feedback": (BLUE, "solid"), "observer": (ORANGE, "dash"), "lqr": (GREEN, "solid")}
 
 
+def _why(s: Run) -> str:
+    """Why a run is unstable, in words: the simulator's reason, else the verdict's, after "unstable: "."""
+    text = s.reason or s.metrics.get("verdict_text") or "it diverges"
+    return text.removeprefix("unstable: ")
+
+
 def _tag(s: Run) -> str:
-    """What the legend says of a run: unstable, its overshoot, or —."""
+    """What the legend says of a run: unstable, not settled, its overshoot, or —."""
     m = s.metrics
     if not s.stable:
         return "unstable"
+    if not s.settled:
+        return "not settled"
     return f"overshoot {m['overshoot_pct']:.1f} %" if m.get("overshoot_pct") is not None else "—"
 
 

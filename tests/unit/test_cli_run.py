@@ -100,11 +100,16 @@ def test_gravity_feedforward_cancels_the_gravity_error(capsys):
 
 
 def test_antiwindup_from_the_command_line(capsys):
-    args = ("--robot", "pendulum", "--controller", "pid", "--set", "step=50")
+    args = ("--robot", "pendulum", "--controller", "pid", "--set", "step=50", "--duration", "4")
     none = run_json(capsys, *args)["metrics"]
     back = run_json(capsys, *args, "--antiwindup", "backcalc")["metrics"]
     assert none["saturated"] and back["saturated"]
     assert back["overshoot_pct"] < none["overshoot_pct"] - 20
+    # in 2 s the wound-up integrator is still swinging the joint: no step metrics, and it says so
+    short = run_json(capsys, *args[:-2], "--duration", "2")["metrics"]
+    assert short["verdict"] == "not_settled" and short["verdict_text"] == "not settled within the run"
+    assert short["overshoot_pct"] is None and short["final_error"] is None and short["end_error"] is not None
+    assert run_json(capsys, *args[:-2], "--duration", "2", "--antiwindup", "backcalc")["metrics"]["settled"]
 
 
 def test_state_feedback_places_the_poles_asked_for(capsys):

@@ -76,10 +76,11 @@ class Analysis:
     def actuator(self):
         return self.exp.robot.actuators[self.exp.joint]
 
-    def locus(self, gain: str) -> linear.RootLocus:
-        """The root locus against `gain`, the other gains as set. It does not depend on the
-        value of `gain` itself, so dragging that slider reuses it (only the poles move)."""
-        return _locus(dataclasses.replace(self.loop, **{gain: 0.0}), gain)
+    def locus(self, gain: str, model: str | None = None) -> linear.RootLocus:
+        """The root locus against `gain`, the other gains as set (model: the loop's own, or
+        "reduced" / "full"). It does not depend on the value of `gain` itself, so dragging that
+        slider reuses it (only the poles move)."""
+        return _locus(dataclasses.replace(self.loop, **{gain: 0.0}, model=model or self.loop.model), gain)
 
     @cached_property
     def bode(self) -> linear.BodeData | None:

@@ -2,6 +2,8 @@
 short adapter a figure, named after what it draws. The views call these, then the figure."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from app import figures
@@ -50,7 +52,23 @@ def locus_plot(a: Analysis, gain: str, hold: dict[str, float] | None = None) -> 
     loop = h.loop
     others = tuple((g, getattr(loop, g)) for g in ("Kp", "Kd", "Ki")
                    if g != gain and (g != "Ki" or loop.structure in ("pid", "pid_error")))
-    return figures.LocusPlot(gain, h.locus(gain), h.poles, h.stable, others, tuple((hold or {}).items()))
+    full = model_stability(h, "full", gain)
+    return figures.LocusPlot(gain, h.locus(gain), h.poles, h.stable, others, tuple((hold or {}).items()),
+                             full, h.locus(gain, model="full"))
+
+
+def model_stability(a: Analysis, model: str, gain: str = "Kp") -> figures.ModelStability:
+    """The analysed loop under `model` ("reduced" or "full"): its Routh test and the ranges of
+    `gain` over which it is stable."""
+    loop = dataclasses.replace(a.loop, model=model)
+    return figures.ModelStability(model, a.actuator.L, linear.characteristic_polynomial(loop), linear.routh(loop),
+                                  gain, getattr(loop, gain), linear.stable_intervals(loop, gain),
+                                  tuple(linear.axis_crossings(loop, gain)))
+
+
+def stability(a: Analysis, gain: str = "Kp") -> tuple[figures.ModelStability, ...]:
+    """figures.stability_panel's argument: the course's reduced model, then the full one with L."""
+    return tuple(model_stability(a, m, gain) for m in ("reduced", "full"))
 
 
 def structure_compare(a: Analysis, s: Simulation | None, s_other: Simulation | None) -> figures.StructureCompare:

@@ -5,13 +5,16 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from app.analysis import linear
+from app.analysis import linear, settling
 from app.control import GravityFeedforward, ObserverBasedFeedback, StateFeedback, make_controller
 from app.control.state_space import design_observer
 from app.experiments.joint_step.design import joint_model, resolve
 from app.experiments.joint_step.spec import CONTROLLERS, STATE_SPACE, JointStep
 from app.physics.simulator import SimResult, Simulator
 from app.references import Quintic, Ramp, Step
+
+STEP_BAND = 0.02        # a step has settled within 2 % of its size (the settling time's band)
+ERROR_FLOOR = 1e-6      # rad (motor): an error this small counts as settled whatever its swing
 
 
 def settle_time(loops: list[linear.JointLoop]) -> float:
@@ -162,27 +165,35 @@ def simulate(exp: JointStep, loops: list[linear.JointLoop]) -> tuple[SimResult, 
 
 
 def metrics(exp: JointStep, res: SimResult, q_before: float) -> dict:
-    """Step metrics of the stepped joint, motor side."""
+    """Step metrics of the stepped joint, motor side, behind the run's verdict (app.analysis.
+    settling): only a settled run has a final error, an overshoot, a settling and a rise time.
+    A stepped joint must settle within 2 % of its step; a ramp's error, or the error of a joint
+    that is not stepped, within 2 % of its largest value. end_error: θ* − θ at the end of the run,
+    whatever the verdict (None if the run diverged)."""
     k = exp.joint
     r = res.r[k]
-    out = {"stable": bool(res.stable), "t_unstable": res.t_unstable}
     after = res.t >= 0
     th = res.q[after, k] / r
+    err = res.motor_error[after, k]
     sat = res.saturated[after, k]
+    out = {"t_unstable": res.t_unstable}
     out["peak_voltage"] = float(np.max(np.abs(res.v[after, k]))) if after.any() else 0.0
     out["saturated"] = bool(sat.any())
     out["saturated_time"] = float(sat.sum() * exp.dt)
-    if not res.stable or th.size < 3:
-        out.update(final_error=None, overshoot_pct=None, settling_time=None, rise_time=None)
+    stepped = exp.reference != "ramp" and exp.step != 0
+    if stepped:
+        y, band = th - q_before / r, STEP_BAND * abs(exp.step)
+    else:
+        y, band = err, max(STEP_BAND * float(np.max(np.abs(err), initial=0.0)), ERROR_FLOOR)
+    v = settling.verdict(y, sat, band, None if res.stable else (res.reason or ""))
+    out.update(stable=v.stable, settled=v.settled, verdict=v.kind, verdict_text=v.text,
+               end_error=float(err[-1]) if res.stable and err.size else None,
+               final_error=None, overshoot_pct=None, settling_time=None, rise_time=None)
+    if not v.settled:
         return out
-    if exp.reference == "ramp":  # a ramp has an error, not an overshoot or a settling time
-        out.update(final_error=float(res.motor_error[-1, k]), overshoot_pct=None, settling_time=None, rise_time=None)
+    out["final_error"] = float(err[-1])
+    if not stepped:          # a ramp has an error, not an overshoot; nor has a joint not stepped
         return out
-    out["final_error"] = float(res.motor_error[-1, k])
-    if exp.step == 0:        # the joint is not stepped (another joint moves): no step metrics
-        out.update(overshoot_pct=None, settling_time=None, rise_time=None)
-        return out
-    y = th - q_before / r
     info = ct.step_info(y, T=res.t[after], yfinal=y[-1])
     out["overshoot_pct"] = float(info["Overshoot"])
     out["settling_time"] = float(info["SettlingTime"])

@@ -95,12 +95,12 @@ class FilterView(PlotView):
 class RouthView(View):
     def __init__(self, ctx: ViewContext):
         with ctx.controls():
-            self.folder = ctx.client.gui.add_folder("Routh conditions (linear model)")
+            self.folder = ctx.client.gui.add_folder("Routh conditions: without and with L")
             with self.folder:
                 self.md = ctx.client.gui.add_markdown("…")
 
     def linear(self, a: Analysis) -> None:
-        text = figures.routh_markdown(*plots.routh(a))
+        text = figures.stability_panel(plots.stability(a))
         if self.md.content != text:
             self.md.content = text
 

@@ -1,0 +1,73 @@
+"""Whether a simulated response settled, and if not, why: the verdict a run gets before any step
+metric is read from it. A bounded oscillation through the voltage limit is not a stable step,
+and a joint still moving at the end of the run has no settling time or final value.
+
+    settled       over the last tenth of the run the signal stays within `band` of its last value
+    diverged      the simulator stopped the run (a state beyond its bounds)
+    limit_cycle   it oscillates over the second half of the run, the drive saturates there, and the
+                  swing does not die out (the last quarter keeps 70 % of the quarter before)
+    growing       it oscillates and the swing grows by 20 % from one quarter to the next
+    not_settled   none of these: still creeping or still ringing when the run ends
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+TEXT = {"settled": "settled",
+        "diverged": "unstable: it diverges",
+        "limit_cycle": "unstable: limit cycle through the voltage limit",
+        "growing": "unstable: the oscillation grows",
+        "not_settled": "not settled within the run"}
+TAIL = 0.1          # the fraction of the run, at its end, that must lie within the band
+MIN_TAIL = 5        # samples
+
+
+@dataclass(frozen=True)
+class Verdict:
+    kind: str       # a key of TEXT
+    text: str
+
+    @property
+    def settled(self) -> bool:
+        return self.kind == "settled"
+
+    @property
+    def stable(self) -> bool:
+        """False for the verdicts that say "unstable"; a run merely not settled is not called so."""
+        return self.kind in ("settled", "not_settled")
+
+
+def _crossings(x: np.ndarray) -> int:
+    s = np.sign(x - x.mean())
+    s = s[s != 0]
+    return int(np.sum(s[1:] != s[:-1]))
+
+
+def verdict(y: np.ndarray, saturated: np.ndarray | None, band: float, diverged: str | None = None) -> Verdict:
+    """The verdict on the samples y (uniform in time, the run's whole length) of the signal that
+    must settle, `band` its tolerance (e.g. 2 % of the step), `saturated` whether the drive was at
+    its limit at each sample (None: never), `diverged` the simulator's reason when it stopped the
+    run (None: it ran to the end)."""
+    if diverged is not None:
+        kind = "limit_cycle" if "limit cycle" in diverged else "diverged"
+        return Verdict(kind, f"unstable: {diverged}" if diverged else TEXT[kind])
+    y = np.asarray(y, dtype=float)
+    n = y.size
+    if n < 2 * MIN_TAIL:
+        return Verdict("not_settled", TEXT["not_settled"])
+    if not np.all(np.isfinite(y)):
+        return Verdict("diverged", TEXT["diverged"])
+    tail = y[-max(MIN_TAIL, int(TAIL * n)):]
+    if np.max(np.abs(tail - y[-1])) <= band:
+        return Verdict("settled", TEXT["settled"])
+    half, q3, q4 = y[n // 2:], y[n // 2: 3 * n // 4], y[3 * n // 4:]
+    a3, a4 = np.ptp(q3), np.ptp(q4)
+    oscillates = _crossings(half) >= 2
+    late_saturation = saturated is not None and bool(np.any(np.asarray(saturated)[n // 2:]))
+    if oscillates and late_saturation and a4 >= 0.7 * a3:
+        return Verdict("limit_cycle", TEXT["limit_cycle"])
+    if oscillates and a4 > 1.2 * a3:
+        return Verdict("growing", TEXT["growing"])
+    return Verdict("not_settled", TEXT["not_settled"])
