@@ -110,24 +110,25 @@ class LocusPlot:
 
 @dataclass(frozen=True, eq=False)
 class ModelStability:
-    """The loop under one motor model — "reduced" (L = 0, the course's model) or "full" (with the
-    armature inductance L [H], as the robot is simulated): its characteristic polynomial (highest
-    power first), its Routh test, the ranges (lo, hi) of `gain` (the other gains as set; hi may be
-    inf) over which it is stable, the gains where poles cross the jω axis, (K, ω ≥ 0), and the
-    gain's current value."""
+    """The loop under one model — "reduced" (L = 0, the course's model), "full" (with the armature
+    inductance L [H]) or "sampled" (the full model under the controller's sampling period T [s] and
+    zero-order hold, as the robot is simulated): the characteristic polynomial (highest power
+    first) and Routh test of a continuous model (None for the sampled one), the ranges (lo, hi) of
+    `gain` (the other gains as set; hi may be inf) over which it is stable, the gains where
+    continuous poles cross the jω axis, (K, ω ≥ 0), the gain's current value, whether the loop is
+    stable there, and for the sampled loop the largest gain its scan tried."""
 
     model: str
     L: float
-    poly: np.ndarray
-    routh: linear.RouthResult
+    poly: np.ndarray | None
+    routh: linear.RouthResult | None
     gain: str
     value: float
     intervals: tuple[tuple[float, float], ...]
     crossings: tuple[tuple[float, float], ...]
-
-    @property
-    def stable(self) -> bool:
-        return self.routh.stable
+    stable: bool
+    period: float | None = None
+    searched_to: float | None = None
 
 
 @dataclass(frozen=True, eq=False)

@@ -114,7 +114,10 @@ _GAIN_SYMBOL = {"Kp": ("K_p", "V/rad"), "Kd": ("K_d", "V·s/rad"), "Ki": ("K_i",
 
 
 def _model_name(m: ModelStability) -> str:
-    return "reduced (L = 0)" if m.model == "reduced" else f"full (L = {fmt(1000 * m.L)} mH)"
+    if m.model == "reduced":
+        return "reduced (L = 0)"
+    full = f"full (L = {fmt(1000 * m.L)} mH)"
+    return full if m.model == "full" else f"{full}, sampled every {fmt(1000 * m.period)} ms (as simulated)"
 
 
 def ranges_text(m: ModelStability) -> str:
@@ -123,7 +126,9 @@ def ranges_text(m: ModelStability) -> str:
         return f"no {sym} > 0"
     parts = []
     for lo, hi in m.intervals:
-        if math.isinf(hi):
+        if math.isinf(hi) and m.searched_to is not None:
+            parts.append((f"{sym} > {fmt(lo)}" if lo > 0 else f"every {sym}") + f" up to {fmt(m.searched_to)} at least")
+        elif math.isinf(hi):
             parts.append(f"every {sym} > 0" if lo == 0 else f"{sym} > {fmt(lo)}")
         else:
             parts.append(f"{sym} < {fmt(hi)}" if lo == 0 else f"{fmt(lo)} < {sym} < {fmt(hi)}")
@@ -153,7 +158,7 @@ def stability_panel(models: tuple[ModelStability, ...]) -> str:
     robot is simulated, and the ranges of the gain over which each is stable."""
     names = {"reduced": "the course's reduced model, L = 0",
              "full": f"full model, L = {fmt(1000 * models[-1].L)} mH, as simulated"}
-    parts = [routh_markdown(m.poly, m.routh, names[m.model]) for m in models]
+    parts = [routh_markdown(m.poly, m.routh, names[m.model]) for m in models if m.routh is not None]
     return "\n\n".join([*parts, stability_markdown(models)])
 
 

@@ -312,7 +312,9 @@ def test_filter_view_compares_with_the_unfiltered_run(lessons):
     assert_valid(spec)
     rms = lambda v: float(np.sqrt(np.mean(v ** 2)))  # noqa: E731
     assert rms(s.v) < 0.5 * rms(plain.v)
-    assert np.array_equal(trace(spec, "without filter (τ = 0)")["y"][:5], plain.v[:5])
+    drawn = trace(spec, "without filter (τ = 0)")     # samples of the unfiltered run, thinned
+    rows = np.searchsorted(plain.t, np.asarray(drawn["x"], dtype=float))
+    assert np.array_equal(np.asarray(drawn["y"], dtype=float), plain.v[rows]) and np.max(np.abs(drawn["y"])) == np.max(np.abs(plain.v))
 
 
 # --- accuracy: the course formulas and the simulation -----------------------------------------

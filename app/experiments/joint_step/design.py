@@ -124,7 +124,36 @@ def resolve(exp: JointStep) -> tuple[JointStep, list[linear.JointLoop]]:
     if not lo <= q1k <= hi:
         raise ParamError(f"step = {step:g} rad (motor) takes joint {k + 1} to {q1k:g} rad, outside its limits "
                          f"{lo:g} … {hi:g} rad: allowed step {(lo - q0[k]) / act.r:g} … {(hi - q0[k]) / act.r:g} rad")
-    return replace(exp, Kp=loops[k].Kp, Kd=loops[k].Kd, Ki=loops[k].Ki, J_eff=loops[k].J_eff, step=step), loops
+    exp = replace(exp, Kp=loops[k].Kp, Kd=loops[k].Kd, Ki=loops[k].Ki, J_eff=loops[k].J_eff, step=step)
+    return replace(exp, dt=simulation_step(exp.dt, exp.period, loops)), loops
+
+
+# The simulator's backward Euler damps an oscillation of frequency ω by about ζ_num = ω h/2: the
+# step h is cut (a whole fraction of the control period, at most MAX_SUBSTEPS of them) until that
+# is a tenth of the damping ζ of every closed-loop mode of the full motor model (at least of
+# ζ = 0.05, so that a loop at its stability limit is simulated as one), which leaves a well-damped
+# loop at the requested step.
+DAMPING_SHARE = 0.1
+MAX_SUBSTEPS = 20
+
+
+def simulation_step(dt: float, period: float, loops: list[linear.JointLoop]) -> float:
+    """The time step at most dt, a whole fraction of the period, fine enough for every loop's modes
+    (real poles never ask for it: backward Euler decays them, however stiff)."""
+    need = math.inf
+    for loop in loops:
+        for p in linear.closed_loop_poles(replace(loop, model="full")):
+            w = abs(p)
+            if w == 0 or abs(p.imag) <= 1e-9 * w:
+                continue
+            zeta = -p.real / w
+            need = min(need, 2.0 * DAMPING_SHARE * max(zeta, 0.05) / w)
+    if need >= dt:
+        return dt
+    m = max(1, round(period / dt))
+    while period / m > need and m < MAX_SUBSTEPS:
+        m += 1
+    return min(dt, period / m)
 
 
 def end_pose(exp: JointStep) -> np.ndarray:

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 
 from app import figures
-from app.analysis import coupling, linear
+from app.analysis import coupling, linear, sampled
 from app.analysis.joint_loop import reduction_check
 from app.experiments.joint_step import loops as lp
 from app.experiments.joint_step.analysis import Analysis, Simulation
@@ -58,17 +58,29 @@ def locus_plot(a: Analysis, gain: str, hold: dict[str, float] | None = None) -> 
 
 
 def model_stability(a: Analysis, model: str, gain: str = "Kp") -> figures.ModelStability:
-    """The analysed loop under `model` ("reduced" or "full"): its Routh test and the ranges of
-    `gain` over which it is stable."""
+    """The analysed loop under `model`: "reduced" or "full" (continuous: Routh, and the ranges of
+    `gain` over which it is stable), or "sampled" (the full model under the experiment's control
+    period, app.analysis.sampled)."""
+    act = a.actuator
+    if model == "sampled":
+        loop = dataclasses.replace(a.loop, model="full")
+        cont = linear.stable_intervals(loop, gain)
+        around = tuple(k for iv in cont for k in iv if 0 < k < float("inf"))
+        T = a.exp.period
+        return figures.ModelStability("sampled", act.L, None, None, gain, getattr(loop, gain),
+                                      sampled.stable_intervals(loop, T, gain, around), (),
+                                      sampled.is_stable(loop, T), T, sampled.searched_top(loop, gain, around))
     loop = dataclasses.replace(a.loop, model=model)
-    return figures.ModelStability(model, a.actuator.L, linear.characteristic_polynomial(loop), linear.routh(loop),
-                                  gain, getattr(loop, gain), linear.stable_intervals(loop, gain),
-                                  tuple(linear.axis_crossings(loop, gain)))
+    r = linear.routh(loop)
+    return figures.ModelStability(model, act.L, linear.characteristic_polynomial(loop), r, gain, getattr(loop, gain),
+                                  linear.stable_intervals(loop, gain), tuple(linear.axis_crossings(loop, gain)),
+                                  r.stable)
 
 
 def stability(a: Analysis, gain: str = "Kp") -> tuple[figures.ModelStability, ...]:
-    """figures.stability_panel's argument: the course's reduced model, then the full one with L."""
-    return tuple(model_stability(a, m, gain) for m in ("reduced", "full"))
+    """figures.stability_panel's argument: the course's reduced model, the full one with L, and the
+    full one sampled as the controller is."""
+    return tuple(model_stability(a, m, gain) for m in ("reduced", "full", "sampled"))
 
 
 def structure_compare(a: Analysis, s: Simulation | None, s_other: Simulation | None) -> figures.StructureCompare:
