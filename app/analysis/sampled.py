@@ -18,8 +18,8 @@ import scipy.linalg
 
 from app.analysis.joint_loop import JointLoop
 
-GRID = 160          # gains of the scan for the stability limits (log-spaced), then bisection
-REL_TOL = 1e-4      # of a limit, relative
+GRID = 80           # gains of the scan for the stability limits (log-spaced), then bisection
+REL_TOL = 1e-3      # of a limit, relative
 
 
 def _plant(loop: JointLoop) -> tuple[np.ndarray, np.ndarray]:

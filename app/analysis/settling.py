@@ -3,10 +3,12 @@ metric is read from it. A bounded oscillation through the voltage limit is not a
 and a joint still moving at the end of the run has no settling time or final value.
 
     settled       over the last tenth of the run the signal stays within `band` of its last value
-    diverged      the simulator stopped the run (a state beyond its bounds)
+    diverged      the simulator stopped the run (a state beyond its bounds: its reason says
+                  "diverged"), or the signal is not finite
     limit_cycle   it oscillates over the second half of the run, the drive saturates there, and the
                   swing does not die out (the last quarter keeps 70 % of the quarter before)
-    growing       it oscillates and the swing grows by 20 % from one quarter to the next
+    growing       it oscillates and the swing grows by 5 % from one quarter to the next, or the
+                  simulator saw the error grow or keep swinging over the run (its reason is kept)
     not_settled   none of these: still creeping or still ringing when the run ends
 """
 from __future__ import annotations
@@ -22,6 +24,7 @@ TEXT = {"settled": "settled",
         "not_settled": "not settled within the run"}
 TAIL = 0.1          # the fraction of the run, at its end, that must lie within the band
 MIN_TAIL = 5        # samples
+GROWTH = 1.05       # the swing of the last quarter over the quarter before, for "growing"
 
 
 @dataclass(frozen=True)
@@ -50,15 +53,18 @@ def verdict(y: np.ndarray, saturated: np.ndarray | None, band: float, diverged: 
     must settle, `band` its tolerance (e.g. 2 % of the step), `saturated` whether the drive was at
     its limit at each sample (None: never), `diverged` the simulator's reason when it stopped the
     run (None: it ran to the end)."""
-    if diverged is not None:
-        kind = "limit_cycle" if "limit cycle" in diverged else "diverged"
-        return Verdict(kind, f"unstable: {diverged}" if diverged else TEXT[kind])
     y = np.asarray(y, dtype=float)
+    if diverged is not None and "diverged" in diverged or not np.all(np.isfinite(y)):
+        return Verdict("diverged", f"unstable: {diverged}" if diverged else TEXT["diverged"])
     n = y.size
-    if n < 2 * MIN_TAIL:
-        return Verdict("not_settled", TEXT["not_settled"])
-    if not np.all(np.isfinite(y)):
-        return Verdict("diverged", TEXT["diverged"])
+    v = _classify(y, saturated, band) if n >= 2 * MIN_TAIL else Verdict("not_settled", TEXT["not_settled"])
+    if diverged is not None and v.stable:       # the simulator saw it grow over the whole run
+        return Verdict("growing", f"unstable: {diverged}" if diverged else TEXT["growing"])
+    return v
+
+
+def _classify(y: np.ndarray, saturated: np.ndarray | None, band: float) -> Verdict:
+    n = y.size
     tail = y[-max(MIN_TAIL, int(TAIL * n)):]
     if np.max(np.abs(tail - y[-1])) <= band:
         return Verdict("settled", TEXT["settled"])
@@ -68,6 +74,6 @@ def verdict(y: np.ndarray, saturated: np.ndarray | None, band: float, diverged: 
     late_saturation = saturated is not None and bool(np.any(np.asarray(saturated)[n // 2:]))
     if oscillates and late_saturation and a4 >= 0.7 * a3:
         return Verdict("limit_cycle", TEXT["limit_cycle"])
-    if oscillates and a4 > 1.2 * a3:
+    if oscillates and a4 > GROWTH * a3:
         return Verdict("growing", TEXT["growing"])
     return Verdict("not_settled", TEXT["not_settled"])

@@ -106,6 +106,7 @@ class LocusPlot:
     held: tuple[tuple[str, float], ...] = ()
     full: "ModelStability | None" = None        # the same loop with L, drawn over it (dashed)
     full_locus: linear.RootLocus | None = None
+    sampled: "ModelStability | None" = None     # … and sampled as simulated (its limits in the note)
 
 
 @dataclass(frozen=True, eq=False)

@@ -52,7 +52,8 @@ def root_locus_spec(p: LocusPlot) -> dict:
     if not p.stable:
         notes.append(_note("current setting: UNSTABLE (a pole in the right half plane)"))
     if p.full is not None:
-        notes.append(_note(_full_note(p), y=0.98 - 0.07 * len(notes), color=PURPLE if p.full.stable else RED))
+        here = p.sampled.stable if p.sampled is not None else p.full.stable
+        notes.append(_note(_full_note(p), y=0.98 - 0.07 * len(notes), color=PURPLE if here else RED))
     others = ", ".join(f"{_GAIN_TEXT[g][0]} = {fmt(v)}" for g, v in p.others)
     layout = {
         "title": f"Root locus against {_GAIN_TEXT[gain][0]} ({others})",
@@ -99,8 +100,12 @@ def _full_model(p: LocusPlot, data: list[dict]) -> list[tuple[float, float]]:
 
 def _full_note(p: LocusPlot) -> str:
     """What the full model says of the gain: its stable range, and where the page is."""
-    f = p.full
-    return f"with L = {fmt(1000 * f.L)} mH: stable for {ranges_text(f)} — here {'stable' if f.stable else 'UNSTABLE'}"
+    f, d = p.full, p.sampled
+    text = f"with L = {fmt(1000 * f.L)} mH: stable for {ranges_text(f)}"
+    if d is not None:
+        text += f"; sampled every {fmt(1000 * d.period)} ms: {ranges_text(d)}"
+    here = d.stable if d is not None else f.stable
+    return text + f" — here {'stable' if here else 'UNSTABLE'}"
 
 
 def root_locus(p: LocusPlot):

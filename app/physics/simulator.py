@@ -320,4 +320,4 @@ def _check_growth(res: SimResult) -> None:
         res.stable = False
         res.t_unstable = float(res.t[3 * N // 4 + (above[0] if above.size else 0)])
         res.reason = (f"the error of joint {j + 1} grows (unstable loop)" if drifts[j] or grows[j] else
-                      f"joint {j + 1} keeps oscillating and never settles (a limit cycle: an unstable loop held by saturation)")
+                      f"joint {j + 1} keeps oscillating and never settles")

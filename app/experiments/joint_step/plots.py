@@ -52,9 +52,9 @@ def locus_plot(a: Analysis, gain: str, hold: dict[str, float] | None = None) -> 
     loop = h.loop
     others = tuple((g, getattr(loop, g)) for g in ("Kp", "Kd", "Ki")
                    if g != gain and (g != "Ki" or loop.structure in ("pid", "pid_error")))
-    full = model_stability(h, "full", gain)
     return figures.LocusPlot(gain, h.locus(gain), h.poles, h.stable, others, tuple((hold or {}).items()),
-                             full, h.locus(gain, model="full"))
+                             model_stability(h, "full", gain), h.locus(gain, model="full"),
+                             model_stability(h, "sampled", gain))
 
 
 def model_stability(a: Analysis, model: str, gain: str = "Kp") -> figures.ModelStability:
