@@ -6,7 +6,7 @@ and a joint still moving at the end of the run has no settling time or final val
     diverged      the simulator stopped the run (a state beyond its bounds: its reason says
                   "diverged"), or the signal is not finite
     limit_cycle   it oscillates over the second half of the run, the drive saturates there, and the
-                  swing does not die out (the last quarter keeps 70 % of the quarter before)
+                  swing does not die out (the last quarter keeps 90 % of the quarter before)
     growing       it oscillates and the swing grows by 5 % from one quarter to the next, or the
                   simulator saw the error grow or keep swinging over the run (its reason is kept)
     not_settled   none of these: still creeping or still ringing when the run ends
@@ -24,6 +24,7 @@ TEXT = {"settled": "settled",
         "not_settled": "not settled within the run"}
 TAIL = 0.1          # the fraction of the run, at its end, that must lie within the band
 MIN_TAIL = 5        # samples
+KEEP = 0.9          # … and the share of it a limit cycle keeps (a swing dying faster is still ringing)
 GROWTH = 1.05       # the swing of the last quarter over the quarter before, for "growing"
 
 
@@ -72,7 +73,7 @@ def _classify(y: np.ndarray, saturated: np.ndarray | None, band: float) -> Verdi
     a3, a4 = np.ptp(q3), np.ptp(q4)
     oscillates = _crossings(half) >= 2
     late_saturation = saturated is not None and bool(np.any(np.asarray(saturated)[n // 2:]))
-    if oscillates and late_saturation and a4 >= 0.7 * a3:
+    if oscillates and late_saturation and a4 >= KEEP * a3:
         return Verdict("limit_cycle", TEXT["limit_cycle"])
     if oscillates and a4 > GROWTH * a3:
         return Verdict("growing", TEXT["growing"])

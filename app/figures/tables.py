@@ -34,7 +34,7 @@ def readout(r: Readout) -> str:
     def sim(key: str, scale: float = 1.0, unit: str = "") -> str:
         if sm is None:
             return pending
-        if not sm.get("stable", True):
+        if key != "peak_voltage" and not sm.get("stable", True):
             return "unstable"
         if key != "peak_voltage" and not sm.get("settled", True):
             return "not settled"
