@@ -103,7 +103,7 @@ def _full_note(p: LocusPlot) -> str:
     f, d = p.full, p.sampled
     text = f"with L = {fmt(1000 * f.L)} mH: stable for {ranges_text(f)}"
     if d is not None:
-        text += f"; sampled every {fmt(1000 * d.period)} ms: {ranges_text(d)}"
+        text += f"<br>sampled every {fmt(1000 * d.period)} ms: {ranges_text(d)}"
     here = d.stable if d is not None else f.stable
     return text + f" — here {'stable' if here else 'UNSTABLE'}"
 

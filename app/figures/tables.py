@@ -144,7 +144,7 @@ def stability_markdown(models: tuple[ModelStability, ...]) -> str:
     """Markdown table: per motor model, the range of the gain over which the loop is stable, where
     its poles cross the jω axis, and the verdict at the gain's current value."""
     sym = _GAIN_SYMBOL[models[0].gain][0]
-    rows = [f"| model | stable for | poles on the jω axis | at {sym} = {fmt(models[0].value)} |",
+    rows = [f"| model | stable for | jω crossing | at {sym} = {fmt(models[0].value)} |",
             "|---|---|---|---|"]
     for m in models:
         verdict = (f'<span style="color:{GREEN}">stable</span>' if m.stable
@@ -159,7 +159,7 @@ def stability_panel(models: tuple[ModelStability, ...]) -> str:
     names = {"reduced": "the course's reduced model, L = 0",
              "full": f"full model, L = {fmt(1000 * models[-1].L)} mH, as simulated"}
     parts = [routh_markdown(m.poly, m.routh, names[m.model]) for m in models if m.routh is not None]
-    return "\n\n".join([*parts, stability_markdown(models)])
+    return "\n\n".join([stability_markdown(models), *parts])
 
 
 def pid_forms_table(f: PIDForms) -> str:

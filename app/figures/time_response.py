@@ -138,8 +138,8 @@ DESIGN_STYLE = {"state_feedback": (BLUE, "solid"), "observer": (ORANGE, "dash"),
 
 
 def _why(s: Run) -> str:
-    """Why a run is unstable, in words: the simulator's reason, else the verdict's, after "unstable: "."""
-    text = s.reason or s.metrics.get("verdict_text") or "it diverges"
+    """Why a run is unstable, in words: its verdict (on the stepped joint), else the simulator's reason."""
+    text = s.metrics.get("verdict_text") or s.reason or "it diverges"
     return text.removeprefix("unstable: ")
 
 
