@@ -128,3 +128,15 @@ def stable_intervals(loop: JointLoop, T: float, gain: str = "Kp",
     if start is not None:
         out.append((start, math.inf))
     return tuple((float(lo), float(hi)) for lo, hi in out)
+
+
+def ultimate(loop: JointLoop, T: float, gain: str = "Kp", around: tuple[float, ...] = ()) -> tuple[float, float] | None:
+    """(K_u, ω_u): the least upper limit of `gain` for the sampled loop (the first range that ends
+    below inf), and the frequency [rad/s] of the oscillation it sustains there, from the angle of
+    the eigenvalue on the unit circle, λ = e^{jω_u T}. None when no range ends."""
+    for _, hi in stable_intervals(loop, T, gain, around):
+        if math.isfinite(hi):
+            lam = np.linalg.eigvals(closed_loop_matrix(dataclasses.replace(loop, **{gain: hi}), T))
+            edge = lam[np.argmin(np.abs(np.abs(lam) - 1.0))]
+            return hi, float(abs(np.angle(edge)) / T)
+    return None

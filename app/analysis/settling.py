@@ -78,3 +78,17 @@ def _classify(y: np.ndarray, saturated: np.ndarray | None, band: float) -> Verdi
     if oscillates and a4 > GROWTH * a3:
         return Verdict("growing", TEXT["growing"])
     return Verdict("not_settled", TEXT["not_settled"])
+
+
+def oscillation_period(t: np.ndarray, y: np.ndarray) -> float | None:
+    """The period [s] of the oscillation over the second half of the run: the mean spacing of the
+    upward crossings of its mean value; None with fewer than three crossings."""
+    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    n = y.size
+    tt, yy = t[n // 2:], y[n // 2:] - np.mean(y[n // 2:])
+    up = np.flatnonzero((yy[:-1] < 0) & (yy[1:] >= 0))
+    if up.size < 3:
+        return None
+    # the crossing times, interpolated between samples
+    tc = tt[up] - yy[up] * (tt[up + 1] - tt[up]) / (yy[up + 1] - yy[up])
+    return float(np.mean(np.diff(tc)))

@@ -236,3 +236,16 @@ class MotorReadout:
     poles_reduced: np.ndarray
     poles_full: np.ndarray
     full_stable: bool
+
+
+@dataclass(frozen=True)
+class ZieglerNicholsPanel:
+    """The ultimate-gain experiment as the page runs it: the gains set [V/rad, V/(rad·s), V·s/rad],
+    the run's verdict in words (None: not simulated yet) and the period of its oscillation over
+    the second half [s] (None: it does not oscillate there)."""
+
+    Kp: float
+    Ki: float
+    Kd: float
+    verdict: str | None
+    period: float | None

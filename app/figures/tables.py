@@ -7,10 +7,11 @@ import math
 import numpy as np
 
 from app.analysis import linear
+from app.analysis import ziegler_nichols as zn
 from app.analysis.joint_loop import REDUCTION_LIMIT
 from app.analysis.routh import RouthResult
 from app.figures.common import GREEN, RED, _complex, fmt
-from app.figures.data import ModelStability, MotorReadout, PIDForms, Readout, SymmetricOptimum
+from app.figures.data import ModelStability, MotorReadout, PIDForms, Readout, SymmetricOptimum, ZieglerNicholsPanel
 from app.figures.motion import J_SCALE, J_UNIT
 from app.mathml import markdown_with_mathml
 
@@ -160,6 +161,28 @@ def stability_panel(models: tuple[ModelStability, ...]) -> str:
              "full": f"full model, L = {fmt(1000 * models[-1].L)} mH, as simulated"}
     parts = [routh_markdown(m.poly, m.routh, names[m.model]) for m in models if m.routh is not None]
     return "\n\n".join([stability_markdown(models), *parts])
+
+
+def ziegler_nichols_markdown(p: ZieglerNicholsPanel) -> str:
+    """The experiment's state, and when the proportional loop oscillates, the three rules with the
+    current K_p taken as K_u and the measured period as P_u."""
+    head = (f"K_p = {fmt(p.Kp)} V/rad, K_i = {fmt(p.Ki)} V/(rad·s), K_d = {fmt(p.Kd)} V·s/rad. "
+            f"Simulated run: {p.verdict or '…'}.")
+    if p.Ki != 0 or p.Kd != 0:
+        return head + "\n\nSet K_i = K_d = 0 to run the ultimate-gain experiment."
+    if p.verdict is None:
+        return head
+    if p.period is None:
+        return head + "\n\nNo oscillation over the second half of the run: K_p is below the ultimate gain."
+    rows = [head, "", f"Oscillation period over the second half: **P = {fmt(p.period)} s** "
+                      f"(ω = {fmt(2 * math.pi / p.period)} rad/s).", "",
+            f"If this K_p is the ultimate gain (the oscillation neither grows nor dies out), "
+            f"Ziegler–Nichols with K_u = {fmt(p.Kp)} V/rad, P_u = {fmt(p.period)} s gives:", "",
+            "| rule | k = K_p | T_i [s] | T_d [s] | K_i | K_d |", "|---|---|---|---|---|---|"]
+    for t in zn.tunings(p.Kp, p.period).values():
+        ti = "—" if math.isinf(t.Ti) else fmt(t.Ti)
+        rows.append(f"| {t.kind} | {fmt(t.Kp)} | {ti} | {fmt(t.Td) if t.Td else '—'} | {fmt(t.Ki)} | {fmt(t.Kd)} |")
+    return "\n".join(rows)
 
 
 def pid_forms_table(f: PIDForms) -> str:

@@ -7,9 +7,11 @@ import math
 
 import numpy as np
 
+from app.analysis import ziegler_nichols as zn
 from app.analysis.joint_loop import reduction_check
 from app.experiments.base import Quantity
 from app.experiments.joint_step.analysis import eps_vel
+from app.experiments.joint_step import tuning
 from app.experiments.joint_step.motion import motion
 
 
@@ -31,6 +33,16 @@ def _coupling_peak(a, s) -> float | None:
 def _ti_td(a) -> float | None:
     lp = a.loop
     return lp.Kp**2 / (lp.Ki * lp.Kd) if lp.Ki > 0 and lp.Kd > 0 and lp.Kp > 0 else None
+
+
+def _kp_over_ku(a) -> float | None:
+    u = tuning.ultimate_of(a)
+    return None if u is None else a.loop.Kp / u[0]
+
+
+def _zn_deviation(a) -> float | None:
+    t = tuning.zn_pid(a)
+    return None if t is None else zn.deviation(a.loop.Kp, a.loop.Ki, a.loop.Kd, t)
 
 
 QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
@@ -61,6 +73,10 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
              lambda a, s: (a.j_eff.worst - a.j_eff.min) / a.j_eff.mean),
     Quantity("coupling_peak", "peak of the coupling part Σ d_kj q̈_j (j ≠ k) along the motion", "N·m", "sim",
              _coupling_peak),
+    Quantity("kp_over_ku", "K_p / K_u, K_u the ultimate gain of the sampled loop with L", "", "linear",
+             lambda a, s: _kp_over_ku(a)),
+    Quantity("zn_pid_deviation", "largest relative gap of (K_p, K_i, K_d) to the Ziegler–Nichols PID", "", "linear",
+             lambda a, s: _zn_deviation(a)),
     Quantity("ti_td_ratio", "T_i/T_d of the PID in standard form (a series form needs ≥ 4)", "", "linear",
              lambda a, s: _ti_td(a)),
 )}
