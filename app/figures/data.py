@@ -137,7 +137,8 @@ class Readout:
     """The readout's numbers: the linear model's (ζ, ω_n) or None, closed-loop poles, stability,
     overshoot [%] and 2 % settling time [s] of its step response, ε_pos [rad], the dominant real
     pole [rad/s] when (ζ, ω_n) is not defined, the load d0 [N·m]; sim: the run's metrics (None:
-    not yet)."""
+    not yet); least: (J_eff, ζ, ω_n) of the same gains at the least J_eff(q) over the joint
+    ranges, when it is below the design value (None otherwise, or where ζ is not defined)."""
 
     zeta_wn: tuple[float, float] | None
     poles: np.ndarray
@@ -148,6 +149,7 @@ class Readout:
     dominant_pole: float | None
     d0: float
     sim: dict | None = None
+    least: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True, eq=False)

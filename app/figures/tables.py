@@ -57,6 +57,10 @@ def readout(r: Readout) -> str:
         (f"{_SYM['eps']} [rad]", fmt(r.eps_pos) if r.eps_pos is not None else "unstable", eps_sim),
         ("peak voltage [V]", "—", sim("peak_voltage")),
     ]
+    if r.least is not None:
+        J, z, w = r.least
+        rows[4:4] = [(f"{_SYM['zeta']}, {_SYM['wn']} at the least {_SYM['jeff']} = {fmt(J)} kg·m²",
+                      f"{fmt(z)}, {fmt(w)} rad/s", "—")]
     table = "\n".join(f"| {a_} | {b_} | {c_} |" for a_, b_, c_ in rows)
     poles = ", ".join(_complex(p) for p in r.poles)
     lines = [table, "", f"Closed-loop poles: {poles} rad/s."]

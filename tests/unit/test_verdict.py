@@ -207,3 +207,17 @@ def test_a_finer_step_where_a_mode_is_lightly_damped():
     """Backward Euler adds ζ ≈ ωh/2: the step is cut for a lightly damped mode, not for ζ = 1."""
     assert resolve(load("pendulum", joint=0, controller="tacho", Kp=60, Kd=0))[0].dt < 1e-4
     assert resolve(load("pendulum", joint=0, controller="pd", R=8.0, Kp=40, Kd=0.3))[0].dt == 1e-3
+
+
+def test_the_worst_case_inertia_overdamps_the_light_postures():
+    """geared-joint: ζ ∝ 1/√J_eff, so ζ = 1 at the worst J_eff gives ζ = √(J_worst/J_least) ≈ 1.19
+    at the least; tuned at the mean, the worst posture gets √(J_mean/J_worst) ≈ 0.92."""
+    a = analyse(load("puma560", joint=1, controller="pid", Ki=0))     # K_d for ζ = 1 at the worst J_eff
+    assert a.zeta_wn[0] == pytest.approx(1.0, abs=1e-9)
+    J, z, w = plots.at_least_inertia(a)
+    assert J == a.j_eff.min and J / a.j_eff.worst == pytest.approx(0.70, abs=0.01)
+    assert z == pytest.approx(math.sqrt(a.j_eff.worst / J), rel=1e-9) and z == pytest.approx(1.19, abs=0.01)
+    assert w == pytest.approx(a.zeta_wn[1] * math.sqrt(a.j_eff.worst / J), rel=1e-9)
+    assert math.sqrt(a.j_eff.mean / a.j_eff.worst) == pytest.approx(0.92, abs=0.01)
+    assert "at the least" in figures.readout(plots.readout(a)) and "1.19, " in figures.readout(plots.readout(a))
+    assert plots.at_least_inertia(analyse(load("pendulum", joint=0, controller="tacho"))) is None

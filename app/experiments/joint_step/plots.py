@@ -43,7 +43,18 @@ def readout(a: Analysis, s: Simulation | None = None) -> figures.Readout:
     dominant = (linear.dominant_pole(a.loop).real if a.zeta_wn is None and a.stable and a.poles.size > 2
                 else None)
     return figures.Readout(a.zeta_wn, a.poles, a.stable, a.metrics.overshoot_pct, a.metrics.settling_time,
-                           a.eps_pos, dominant, a.d0, None if s is None else s.metrics)
+                           a.eps_pos, dominant, a.d0, None if s is None else s.metrics, at_least_inertia(a))
+
+
+def at_least_inertia(a: Analysis) -> tuple[float, float, float] | None:
+    """(J_eff, ζ, ω_n) of the design's gains on the lightest posture, J_eff = the least J_m +
+    r² d_kk(q): ζ ∝ 1/√J_eff, so gains set at the worst case damp the light postures more. None
+    when the design inertia is already the least (within 1 %) or ζ is not defined there."""
+    least = a.j_eff.min
+    if not least < 0.99 * a.loop.J_eff:
+        return None
+    zw = linear.zeta_wn(dataclasses.replace(a.loop, J_eff=least))
+    return None if zw is None else (least, *zw)
 
 
 def locus_plot(a: Analysis, gain: str, hold: dict[str, float] | None = None) -> figures.LocusPlot:
