@@ -227,6 +227,12 @@ def symmetric_optimum_text(so: SymmetricOptimum, b: linear.BodeData | None) -> s
             f"Phase margin of the current loop: {now}.")
 
 
+def load_speed_drop(act) -> float:
+    """Steady loss of motor speed per N·m of constant link load τ_l (motor side, rad/s): from
+    J θ̈ = K_m i − B_m θ̇ − r τ_l and R i = v − K_b θ̇ at rest, Δθ̇_m = r R τ_l/(R B_m + K_b K_m)."""
+    return act.r * act.R / (act.R * act.Bm + act.Kb * act.Km)
+
+
 def motor_readout(m: MotorReadout) -> str:
     """Markdown: B_eff and its two parts, the time constants, the notes' ratio, the poles, the
     verdict, and the closed loop of the lesson's gains with both motor models."""
@@ -250,6 +256,8 @@ def motor_readout(m: MotorReadout) -> str:
         f"| J/B_m · J/B_eff (mechanical) | {fmt(1e3 * tau_mech)} ms · {fmt(1e3 * J / act.B_eff)} ms |",
         f"| (L/R)/(J/B_m), the notes' test | {fmt(c.ratio)} (want < {REDUCTION_LIMIT:g}) |",
         f"| \\|mech. pole\\| / \\|elec. pole\\| | {fmt(chk.pole_ratio)} (want < {REDUCTION_LIMIT:g}) |",
+        f"| speed lost to a constant link load, r R/(R B_m + K_b K_m) | {fmt(load_speed_drop(act))} rad/s per N·m "
+        f"(without back-emf: {fmt(act.r / act.Bm) if act.Bm > 0 else '∞'}) |",
     ]
     red = ", ".join(_complex(p) for p in m.poles_reduced)
     full = ", ".join(_complex(p) for p in full_poles)
