@@ -33,7 +33,8 @@ from app.figures.tables import (exercises, inertia_note, j_eff_note, motor_reado
                                 routh_markdown, stability_markdown, stability_panel, symmetric_optimum_text,
                                 ziegler_nichols_markdown)
 from app.figures.time_response import (antiwindup_spec, motor_speed_step_spec, state_space_spec, step_response,
-                                       step_response_spec, structure_compare_spec, tracking_error_spec)
+                                       step_response_spec, structure_compare_spec, tracking_error_spec,
+                                       tracking_errors_spec)
 from app.figures.voltage import saturated_intervals, voltage_spec
 
 __all__ = [
@@ -46,6 +47,6 @@ __all__ = [
     "j_eff_motion_spec", "motor_diagram_spec", "pole_map_spec", "pole_zero_spec", "error_vs_gain_spec",
     "gear_sweep_spec", "exercises", "inertia_note", "j_eff_note", "motor_readout", "pct", "pid_forms_table",
     "readout", "routh_markdown", "stability_markdown", "stability_panel", "symmetric_optimum_text", "ziegler_nichols_markdown", "antiwindup_spec", "motor_speed_step_spec",
-    "state_space_spec", "step_response", "step_response_spec", "structure_compare_spec", "tracking_error_spec",
+    "state_space_spec", "step_response", "step_response_spec", "structure_compare_spec", "tracking_error_spec", "tracking_errors_spec",
     "saturated_intervals", "voltage_spec",
 ]

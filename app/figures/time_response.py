@@ -241,6 +241,37 @@ def tracking_error_spec(duration: float, s: Run | None, eps_formula: float | Non
     return _spec(data, layout)
 
 
+def tracking_errors_spec(duration: float, curves: tuple[tuple[str, Run | None, float | None, str], ...],
+                         title: str) -> dict:
+    """Several ε(t) = θ*(t) − θ(t) over each other [rad, motor side]: per curve (name, run, the
+    course's steady value or None when it has none, colour), the run solid and its steady value
+    dashed in the same colour."""
+    data: list[dict] = []
+    notes: list[dict] = []
+    ends = [abs(eps) for _, _, eps, _ in curves if eps is not None]
+    for name, s, eps, colour in curves:
+        if eps is not None:
+            data.append({"type": "scatter", "x": np.array([0.0, duration]), "y": np.array([eps] * 2), "mode": "lines",
+                         "name": f"{name}: formula {fmt(eps, unit='rad')}", "legendgroup": name,
+                         "line": {"color": colour, "width": 1.6, "dash": "dash"}})
+        if s is None or not len(s.t):
+            continue
+        e = s.theta_ref - s.theta
+        bound = 10.0 * max(max(ends, default=0.0), float(np.max(np.abs(e[: max(2, len(e) // 2)]))), 1e-9)
+        ts, es, cut = _bounded(s.t, e, bound)
+        ts, es = _thin(ts, es)
+        data.append({"type": "scatter", "x": ts, "y": es, "mode": "lines", "legendgroup": name,
+                     "name": f"{name}: simulated {fmt(float(e[-1]), unit='rad')} at the end",
+                     "line": {"color": colour, "width": 2.5}})
+        if not s.stable or cut:
+            notes.append(_note(f"{name}: UNSTABLE", y=0.90 - 0.07 * len(notes)))
+    layout = {"title": title, "xaxis": _axis("t [s]", range=[0, duration]),
+              "yaxis": _axis("ε = θ* − θ [rad, motor side]"), "annotations": notes,
+              "legend": {"orientation": "h", "x": 0, "y": -0.18, "yanchor": "top", "font": {"size": 12}},
+              "margin": {"l": 66, "r": 16, "t": 60, "b": 110}}
+    return _spec(data, layout)
+
+
 # --- the motor alone: speed for a 1 V step -----------------------------------------------------
 def motor_speed_step_spec(c, final: float, no_emf: np.ndarray) -> dict:
     """θ̇_m(t) for a 1 V step [rad/s] of the MotorComparison c: the full model (R, L), the reduced

@@ -234,7 +234,40 @@ class RampErrorView(PlotView):
             a.exp.duration, plots.run(a, ramp), eps, f"Tracking error on the ramp θ* = θ̇₁ t, θ̇₁ = {a.exp.rate:g} rad/s (motor side)"))
 
 
+# the laws the ramp is run with: (name, colour, experiment changes); the PID's K_i by the default rule
+RAMP_LAWS = (("velocity feedback", figures.BLUE, dict(controller="tacho")),
+             ("PD on the error", figures.ORANGE, dict(controller="pd", tau=0.0)),
+             ("PID (velocity feedback)", figures.GREEN, dict(controller="pid", Ki=None)))
+
+
+class RampLawsView(PlotView):
+    """The ramp θ* = θ̇₁ t under three laws with the same K_p, K_d: velocity feedback, the PD on
+    the error (its K_d θ̇* is a feedforward) and the PID (zero ε_vel), each with its ε_vel."""
+
+    title = "Ramp · three laws"
+    time_axes = ("x",)
+
+    def variants(self, a: Analysis) -> list:
+        return [variants.variant(a, reference="ramp", **c) for _, _, c in RAMP_LAWS]
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        curves = []
+        for name, colour, changes in RAMP_LAWS:
+            run = extra_simulation(a, reference="ramp", **changes)
+            curves.append((name, plots.run(a, run), joint_step.eps_vel(joint_step.analyse(run_request(a, changes))),
+                           colour))
+        self.show(figures.tracking_errors_spec(
+            a.exp.duration, tuple(curves), f"Ramp θ* = θ̇₁ t, θ̇₁ = {a.exp.rate:g} rad/s: K_p = {a.loop.Kp:g}, "
+                                           f"K_d = {a.loop.Kd:g} under three laws"))
+
+
+def run_request(a: Analysis, changes: dict):
+    """The experiment of a ramp law (for its analysis: the steady error of the course)."""
+    return variants.variant(a, reference="ramp", **changes)[0]
+
+
 VIEWS = {
+    "ramp_laws": RampLawsView,
     "structure_compare": StructureCompareView,
     "pole_zero": PoleZeroView,
     "voltage": VoltageView,
@@ -244,4 +277,4 @@ VIEWS = {
     "error_vs_gain": ErrorVsGainView,
     "ramp_error": RampErrorView,
 }
-PLOTS = ("structure_compare", "pole_zero", "voltage", "voltage_filter", "error_vs_gain", "ramp_error")
+PLOTS = ("structure_compare", "pole_zero", "voltage", "voltage_filter", "error_vs_gain", "ramp_error", "ramp_laws")
