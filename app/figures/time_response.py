@@ -250,9 +250,10 @@ def tracking_errors_spec(duration: float, curves: tuple[tuple[str, Run | None, f
     notes: list[dict] = []
     ends = [abs(eps) for _, _, eps, _ in curves if eps is not None]
     for name, s, eps, colour in curves:
+        formula = "no steady error (unstable)" if eps is None else f"formula {fmt(eps, unit='rad')}"
         if eps is not None:
             data.append({"type": "scatter", "x": np.array([0.0, duration]), "y": np.array([eps] * 2), "mode": "lines",
-                         "name": f"{name}: formula {fmt(eps, unit='rad')}", "legendgroup": name,
+                         "name": f"{name}: {formula}", "legendgroup": name, "showlegend": False,
                          "line": {"color": colour, "width": 1.6, "dash": "dash"}})
         if s is None or not len(s.t):
             continue
@@ -261,14 +262,14 @@ def tracking_errors_spec(duration: float, curves: tuple[tuple[str, Run | None, f
         ts, es, cut = _bounded(s.t, e, bound)
         ts, es = _thin(ts, es)
         data.append({"type": "scatter", "x": ts, "y": es, "mode": "lines", "legendgroup": name,
-                     "name": f"{name}: simulated {fmt(float(e[-1]), unit='rad')} at the end",
+                     "name": f"{name}: {fmt(float(e[-1]), unit='rad')} at the end ({formula})",
                      "line": {"color": colour, "width": 2.5}})
         if not s.stable or cut:
             notes.append(_note(f"{name}: UNSTABLE", y=0.90 - 0.07 * len(notes)))
     layout = {"title": title, "xaxis": _axis("t [s]", range=[0, duration]),
               "yaxis": _axis("ε = θ* − θ [rad, motor side]"), "annotations": notes,
-              "legend": {"orientation": "h", "x": 0, "y": -0.18, "yanchor": "top", "font": {"size": 12}},
-              "margin": {"l": 66, "r": 16, "t": 60, "b": 110}}
+              "legend": {"orientation": "h", "x": 0, "y": 1.0, "yanchor": "bottom", "font": {"size": 11}},
+              "margin": {"l": 66, "r": 16, "t": 96, "b": 46}}
     return _spec(data, layout)
 
 

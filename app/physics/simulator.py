@@ -44,7 +44,8 @@ MODES = ("voltage", "torque")
 class SimResult:
     """Logged signals, one row per integration step (t[0] = 0 is the initial state).
 
-    Link side: q, qd, q_ref, error = q_ref − q (rad, rad/s). Motor side: v (V), i (A), tau_m =
+    Link side: q, qd, q_ref (the reference at each step's time, not the sample the controller
+    holds), error = q_ref − q (rad, rad/s). Motor side: v (V), i (A), tau_m =
     K_m i (N·m). tau = link torque delivered by the drive. u = controller command in its own
     coordinates (V in voltage mode, N·m in torque mode). saturated[k, j] = the drive limit clipped
     joint j's command at that step.
@@ -282,7 +283,9 @@ class Simulator:
             i_all = r * u_steps / Km
             v = self.R * i_all + self.Kb * qd_all / r
         tau_m = Km * i_all
-        res = SimResult(self.mode, r, np.arange(end) * h, q_all, qd_all, ref_q[rows], v, i_all,
+        # the reference at every step (the controller holds its sample; the motion asked for does not)
+        q_ref_log = ref_q[rows] if m == 1 else reference.sample_many(np.arange(end) * h)[0]
+        res = SimResult(self.mode, r, np.arange(end) * h, q_all, qd_all, q_ref_log, v, i_all,
                         tau_m, tau_m / r, u_steps, saturated=(u_log != demand_log)[rows], stable=stable,
                         t_unstable=t_bad, reason=reason)
         if stable and reference.duration <= res.t[-1] / 2:

@@ -47,3 +47,18 @@ def test_kp_past_the_limit_on_the_geared_joint(open_page, lab, screenshot_dir):
     names = {t["name"] for p in B.plots(page) if p["title"].startswith("Root locus against K_p") for t in p["traces"]}
     assert {"with L (as simulated)", "jω crossing with L"} <= names
     page.screenshot(path=str(screenshot_dir / "geared-joint-locus-kp-100.png"))
+
+
+def test_the_ramp_under_three_laws_on_accuracy(open_page, lab, screenshot_dir):
+    """accuracy's "Ramp · three laws" tab: three simulated errors, each with its formula."""
+    lesson = load_lessons()["accuracy"]
+    page = open_page("/")
+    run = wait_ready(page)
+    run = pick(page, run, lesson.label)
+    page.get_by_role("tab", name="Ramp · three laws").click()
+    title = "Ramp θ* = θ̇₁ t"
+    page.wait_for_function(f"() => ({NOTES_JS})({title!r}) !== null", timeout=20000)
+    plot = next(p for p in B.plots(page) if p["title"].startswith(title))
+    names = [t["name"] for t in plot["traces"]]
+    assert sum(" at the end (formula " in n for n in names) == 3, names
+    page.screenshot(path=str(screenshot_dir / "accuracy-ramp-laws.png"))

@@ -42,5 +42,7 @@ def test_the_chart_draws_each_law_with_its_formula():
                    for name, colour, c in views_pd.RAMP_LAWS)
     spec = figures.tracking_errors_spec(a.exp.duration, curves, "t")
     names = [t["name"] for t in spec["data"]]
-    assert sum(n.endswith("at the end") for n in names) == 3 and sum(": formula " in n for n in names) == 3
+    assert sum(" at the end (formula " in n for n in names) == 3 and sum(": formula " in n for n in names) == 3
     assert any(n.startswith("PID (velocity feedback): formula 0") for n in names)
+    shown = [t["name"] for t in spec["data"] if t.get("showlegend", True)]
+    assert len(shown) == 3                                    # one legend entry a law

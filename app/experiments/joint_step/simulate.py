@@ -183,10 +183,8 @@ def metrics(exp: JointStep, res: SimResult, q_before: float) -> dict:
     stepped = exp.reference != "ramp" and exp.step != 0
     if stepped:
         y, band = th - q_before / r, STEP_BAND * abs(exp.step)
-    else:   # the error at the control instants: between them the held reference makes a sawtooth
-        m = max(1, round(exp.period / exp.dt))
-        y, sat = err[::m], sat[::m]
-        band = max(STEP_BAND * float(np.max(np.abs(y), initial=0.0)), ERROR_FLOOR)
+    else:
+        y, band = err, max(STEP_BAND * float(np.max(np.abs(err), initial=0.0)), ERROR_FLOOR)
     v = settling.verdict(y, sat, band, None if res.stable else (res.reason or ""))
     out.update(stable=v.stable, settled=v.settled, verdict=v.kind, verdict_text=v.text,
                end_error=float(err[-1]) if res.stable and err.size else None,
