@@ -17,10 +17,10 @@ app.experiments.joint_step.plots, turn its analysis into these data).
     tables         Markdown: readout, J_eff note, exercises, Routh, PID forms, symmetric optimum,
                    the motor model
 """
-from app.figures.bode import bode, bode_spec, motor_bode_spec, pid_forms_spec
-from app.figures.common import (BLUE, FONT, GREEN, GREY, MAX_POINTS, ORANGE, RED, figure, fmt, placeholder,
+from app.figures.bode import pd_lead_spec, bode, bode_spec, motor_bode_spec, pid_forms_spec
+from app.figures.common import (BLUE, FONT, GREEN, GREY, MAX_POINTS, ORANGE, RED, figure, fmt, message_spec, placeholder,
                                 placeholder_spec, reference_trace, to_json)
-from app.figures.data import (DesignPoles, ErrorVsGain, Frame, JointMotion, LocusPlot, ModelStability, MotorReadout,
+from app.figures.data import (DesignPoles, PDLead, ErrorVsGain, Frame, JointMotion, LocusPlot, ModelStability, MotorReadout,
                               PIDForms, Readout, Run, StepPlot, StructureCompare, StructureCurve, SymmetricOptimum,
                               ZieglerNicholsPanel)
 from app.figures.diagram import Structure, block_diagram_spec
@@ -39,9 +39,9 @@ from app.figures.voltage import saturated_intervals, voltage_spec
 
 __all__ = [
     "bode", "bode_spec", "motor_bode_spec", "pid_forms_spec",
-    "BLUE", "FONT", "GREEN", "GREY", "MAX_POINTS", "ORANGE", "RED", "figure", "fmt", "placeholder",
+    "BLUE", "FONT", "GREEN", "GREY", "MAX_POINTS", "ORANGE", "RED", "figure", "fmt", "message_spec", "placeholder",
     "placeholder_spec", "reference_trace", "to_json",
-    "DesignPoles", "ErrorVsGain", "Frame", "JointMotion", "LocusPlot", "ModelStability", "MotorReadout", "PIDForms", "Readout", "Run",
+    "DesignPoles", "PDLead", "pd_lead_spec", "ErrorVsGain", "Frame", "JointMotion", "LocusPlot", "ModelStability", "MotorReadout", "PIDForms", "Readout", "Run",
     "StepPlot", "StructureCompare", "StructureCurve", "SymmetricOptimum", "ZieglerNicholsPanel",
     "Structure", "block_diagram_spec", "root_locus", "root_locus_spec", "disturbance_parts_spec",
     "j_eff_motion_spec", "motor_diagram_spec", "pole_map_spec", "pole_zero_spec", "error_vs_gain_spec",

@@ -10,8 +10,8 @@ from app.analysis import linear
 from app.analysis.joint_loop import ReductionCheck
 from app.analysis.motor_models import MotorComparison
 from app.control.pid_forms import PIDSeries, PIDStandard
-from app.figures.common import BLUE, GREEN, ORANGE, RED, _axis, _note, _spec, _thin, figure, fmt
-from app.figures.data import PIDForms
+from app.figures.common import BLUE, GREEN, GREY, ORANGE, RED, _axis, _note, _spec, _thin, figure, fmt
+from app.figures.data import PDLead, PIDForms
 
 
 def bode_spec(b: linear.BodeData | None, stable: bool) -> dict:
@@ -81,6 +81,58 @@ def bode_spec(b: linear.BodeData | None, stable: bool) -> dict:
 
 def bode(b: linear.BodeData | None, stable: bool):
     return figure(bode_spec(b, stable))
+
+
+def _phase_at(b: linear.BodeData, w: float) -> float:
+    return float(np.interp(math.log(w), np.log(b.omega), b.phase_deg))
+
+
+def pd_lead_spec(p: PDLead) -> dict:
+    """|L| and arg L of the loop with K_p alone (grey) and with the PD (blue), the PD's own phase
+    lead arg D_PD (orange, dotted), each crossover and phase margin marked: the derivative lifts
+    the phase near the critical point, where the margin is read."""
+    data: list[dict] = []
+    shapes, notes = [], []
+    for b, name, colour, dash in ((p.p_only, "K_p alone", GREY, "dash"), (p.pd, "PD", BLUE, "solid")):
+        w, mag, ph = _thin(b.omega, b.mag_db, b.phase_deg, n=300)
+        for y, ax, show in ((mag, "y", True), (ph, "y2", False)):
+            data.append({"type": "scatter", "x": w, "y": y, "mode": "lines", "name": f"L(jω), {name}",
+                         "legendgroup": name, "showlegend": show, "line": {"color": colour, "width": 2.4, "dash": dash},
+                         "xaxis": "x" if ax == "y" else "x2", "yaxis": ax})
+        if math.isfinite(b.wcp):
+            shapes += [{"type": "line", "xref": ax, "yref": f"{ya} domain", "x0": b.wcp, "x1": b.wcp, "y0": 0,
+                        "y1": 1, "line": {"color": colour, "width": 1.2, "dash": "dot"}}
+                       for ax, ya in (("x", "y"), ("x2", "y2"))]
+            data.append({"type": "scatter", "x": [b.wcp, b.wcp], "y": [-180.0, _phase_at(b, b.wcp)],
+                         "mode": "lines+markers", "name": f"phase margin, {name}", "showlegend": False,
+                         "xaxis": "x2", "yaxis": "y2", "line": {"color": colour, "width": 3}, "marker": {"size": 6}})
+    w, lead = _thin(p.pd.omega, p.lead_deg, n=300)
+    data.append({"type": "scatter", "x": w, "y": lead - 180.0, "mode": "lines", "name": "arg D_PD − 180° (the lead)",
+                 "line": {"color": ORANGE, "width": 2, "dash": "dot"}, "xaxis": "x2", "yaxis": "y2"})
+    pm = lambda b: f"{fmt(b.pm)}° at {fmt(b.wcp)} rad/s" if math.isfinite(b.wcp) else "∞"  # noqa: E731
+    text = f"phase margin: K_p alone {pm(p.p_only)} · PD {pm(p.pd)}"
+    if math.isfinite(p.pd.wcp):
+        lead_c = float(np.interp(math.log(p.pd.wcp), np.log(p.pd.omega), p.lead_deg))
+        text += f"<br>lead of D_PD at the PD's crossover: {fmt(lead_c)}°"
+    notes.append(_note(text, y=1.0, color=BLUE, x=0.0, xanchor="left"))
+    notes[-1]["yref"] = "y2 domain"
+    shapes.append({"type": "line", "xref": "x2 domain", "yref": "y2", "x0": 0, "x1": 1, "y0": -180, "y1": -180,
+                   "line": {"color": "#495057", "width": 1, "dash": "dot"}})
+    shapes.append({"type": "line", "xref": "x domain", "yref": "y", "x0": 0, "x1": 1, "y0": 0, "y1": 0,
+                   "line": {"color": "#495057", "width": 1, "dash": "dot"}})
+    td = p.Kd / p.Kp if p.Kp else 0.0
+    title = f"PD in frequency: D_PD = K_p(1 + T_d s), T_d = {fmt(td)} s" + (f", τ = {fmt(p.tau)} s" if p.tau else "")
+    layout = {
+        "title": title,
+        "xaxis": _axis("", type="log", anchor="y", matches="x2", showticklabels=False),
+        "yaxis": _axis("|L| [dB]", domain=[0.56, 1.0]),
+        "xaxis2": _axis("ω [rad/s]", type="log", anchor="y2"),
+        "yaxis2": _axis("arg [deg]", domain=[0.0, 0.44], range=[-200, -70], dtick=30),
+        "shapes": shapes, "annotations": notes,
+        "legend": {"orientation": "h", "x": 0, "y": 1.0, "yanchor": "bottom", "font": {"size": 12}},
+        "margin": {"l": 62, "r": 16, "t": 76, "b": 46},
+    }
+    return _spec(data, layout)
 
 
 # --- the motor: full model against the reduced one -------------------------------------------

@@ -139,5 +139,11 @@ def placeholder_spec(title: str) -> dict:
                         "annotations": [_note("computing…", y=0.5, x=0.5, xanchor="center", color=GREY)]})
 
 
+def message_spec(title: str, text: str) -> dict:
+    """An empty chart that says why it is empty."""
+    return _spec([], {"title": title, "xaxis": _axis(""), "yaxis": _axis(""),
+                        "annotations": [_note(text, y=0.5, x=0.5, xanchor="center", color=GREY)]})
+
+
 def placeholder(title: str) -> go.Figure:
     return figure(placeholder_spec(title))

@@ -251,3 +251,17 @@ class ZieglerNicholsPanel:
     Kd: float
     verdict: str | None
     period: float | None
+
+
+@dataclass(frozen=True, eq=False)
+class PDLead:
+    """The PD in frequency (course I.2.2): the open loop with the proportional part only
+    (p_only = K_p P) and with the PD (pd = D_PD P, D_PD = K_p + K_d s/(1 + τ s)) on the same
+    frequencies, and the controller's own phase arg D_PD(jω) there [deg]; the gains."""
+
+    p_only: linear.BodeData
+    pd: linear.BodeData
+    lead_deg: np.ndarray
+    Kp: float
+    Kd: float
+    tau: float

@@ -46,3 +46,25 @@ def test_the_chart_draws_each_law_with_its_formula():
     assert any(n.startswith("PID (velocity feedback): formula 0") for n in names)
     shown = [t["name"] for t in spec["data"] if t.get("showlegend", True)]
     assert len(shown) == 3                                    # one legend entry a law
+
+
+def test_the_pd_lead_the_pd_tacho_lesson_states():
+    """K_p = 40, K_d = 0.3 on pd-tacho's pendulum: margins about 26° (K_p alone) and 54° (PD), the
+    lead atan(ω_c T_d) about 29° at the PD's crossover; the filter takes the lead back at high ω."""
+    import math
+
+    from app.experiments.joint_step import plots
+
+    le = load_lessons()["pd-tacho"]
+    a = joint_step.analyse(joint_step.from_lesson(le, le.initial_values()))
+    p = plots.pd_lead(a)
+    assert (p.Kp, p.Kd, p.tau) == (40.0, 0.3, 0.0)
+    assert p.p_only.pm == pytest.approx(26, abs=1) and p.pd.pm == pytest.approx(54, abs=1)
+    lead = math.degrees(math.atan(p.pd.wcp * p.Kd / p.Kp))
+    assert lead == pytest.approx(29, abs=1)
+    assert float(__import__("numpy").interp(p.pd.wcp, p.pd.omega, p.lead_deg)) == pytest.approx(lead, abs=0.2)
+    spec = figures.pd_lead_spec(p)
+    assert "K_p alone 26.3°" in spec["layout"]["annotations"][0]["text"]
+    f = plots.pd_lead(joint_step.analyse(joint_step.from_lesson(le, {**le.initial_values(), "tau": 0.005})))
+    assert f.lead_deg[-1] < 1.0 < f.lead_deg.max()                # peaks, then falls back
+    assert plots.pd_lead(joint_step.analyse(joint_step.from_lesson(le, {**le.initial_values(), "Kd": 0}))) is None

@@ -190,3 +190,16 @@ def structure(a: Analysis, adjustable: frozenset[str] | set[str] = frozenset()) 
         antiwindup=exp.antiwindup if c.startswith("pid") else "none",
         gravity_ff=on("gravity_ff", exp.gravity_ff),
         noise=on("noise", exp.noise))
+
+
+def pd_lead(a: Analysis) -> figures.PDLead | None:
+    """The loop with K_p alone and with the PD, on the PD's frequencies (reduced model, as the
+    course draws it), and the phase of D_PD; None without a proportional gain or derivative."""
+    loop = a.loop
+    if loop.Kp <= 0 or loop.Kd <= 0:
+        return None
+    pd = linear.bode_data(loop)
+    p_only = linear.bode_data(dataclasses.replace(loop, Kd=0.0, tau=0.0), pd.omega)
+    s = 1j * pd.omega
+    D = loop.Kp + loop.Kd * s / (1 + loop.tau * s)
+    return figures.PDLead(p_only, pd, np.degrees(np.angle(D)), loop.Kp, loop.Kd, loop.tau)

@@ -266,7 +266,19 @@ def run_request(a: Analysis, changes: dict):
     return variants.variant(a, reference="ramp", **changes)[0]
 
 
+class PDLeadView(PlotView):
+    """The open loop with K_p alone and with the PD, and D_PD's phase lead (course I.2.2)."""
+
+    title = "PD in frequency"
+
+    def linear(self, a: Analysis) -> None:
+        p = plots.pd_lead(a)
+        self.show(figures.pd_lead_spec(p) if p is not None else figures.message_spec(
+            "PD in frequency", "set K_p > 0 and K_d > 0 to see the derivative's phase lead"))
+
+
 VIEWS = {
+    "pd_lead": PDLeadView,
     "ramp_laws": RampLawsView,
     "structure_compare": StructureCompareView,
     "pole_zero": PoleZeroView,
@@ -277,4 +289,4 @@ VIEWS = {
     "error_vs_gain": ErrorVsGainView,
     "ramp_error": RampErrorView,
 }
-PLOTS = ("structure_compare", "pole_zero", "voltage", "voltage_filter", "error_vs_gain", "ramp_error", "ramp_laws")
+PLOTS = ("structure_compare", "pole_zero", "voltage", "voltage_filter", "error_vs_gain", "ramp_error", "ramp_laws", "pd_lead")
