@@ -62,6 +62,41 @@ class Step(Reference):
 
 
 @dataclass(frozen=True)
+class FilteredStep(Reference):
+    """The step q0 → q1 at t0 seen through the prefilter 1/(1 + T s): q0 + (q1 − q0)(1 − e^(−(t − t0)/T))
+    for t ≥ t0. T = 0 is the plain step."""
+
+    q0: np.ndarray
+    q1: np.ndarray
+    T: float
+    t0: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "q0", _arr(self.q0))
+        object.__setattr__(self, "q1", _arr(self.q1) + 0 * _arr(self.q0))
+        if not (math.isfinite(self.T) and self.T >= 0):
+            raise ValueError(f"prefilter time constant T must be finite and >= 0, got {self.T!r}")
+
+    def sample(self, t: float):
+        q, qd, qdd = self.sample_many(np.array([t]))
+        return q[0], qd[0], qdd[0]
+
+    def sample_many(self, ts):
+        s = np.asarray(ts, float)[:, None] - self.t0
+        after = s >= 0
+        if self.T == 0:
+            return np.where(after, self.q1, self.q0), np.zeros((s.shape[0], self.q0.size)), np.zeros((s.shape[0], self.q0.size))
+        e = np.where(after, np.exp(-np.maximum(s, 0.0) / self.T), 1.0)
+        dq = self.q1 - self.q0
+        return self.q0 + dq * (1 - e), np.where(after, dq * e / self.T, 0.0), np.where(after, -dq * e / self.T**2, 0.0)
+
+    @property
+    def duration(self) -> float:
+        """Within e⁻⁵ (0.7 %) of q1 after five time constants."""
+        return self.t0 + 5 * self.T
+
+
+@dataclass(frozen=True)
 class Ramp(Reference):
     """q0 + rate·(t − t0) for t ≥ t0 (the course's θ*(t) = θ̇_1 t Γ(t))."""
 

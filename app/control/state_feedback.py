@@ -84,10 +84,13 @@ class ObserverBasedFeedback(Controller):
 
     x̂ starts from estimate0 when set, else from the first measurement, x̂_0 = Cd⁺ y_0 = (θ_0, 0, …),
     and is advanced in commit() with the applied command. Observers: one shared, or one per joint.
+    known_input (with observers that have Ed): w = known_input(y) from the measured y, one value per
+    joint (e.g. the gravity load of the measured pose), added to the update as Ed w.
     """
 
     def __init__(self, period: float, K: np.ndarray, N: float | np.ndarray,
-                 observer: Observer | Sequence[Observer]) -> None:
+                 observer: Observer | Sequence[Observer],
+                 known_input: Callable[[np.ndarray], np.ndarray] | None = None) -> None:
         super().__init__(period)
         observers = [observer] if isinstance(observer, Observer) else list(observer)
         for o in observers:
@@ -95,6 +98,10 @@ class ObserverBasedFeedback(Controller):
                 raise ValueError(f"observer designed for the period {o.period}, controller period is {self.period}")
         self.Ad = np.stack([o.Ad for o in observers])
         self.Bd, self.Cd, self.L = (np.stack([getattr(o, f) for o in observers]) for f in ("Bd", "Cd", "L"))
+        if (known_input is None) != any(o.Ed is None for o in observers):
+            raise ValueError("a known input needs observers designed with its column E, and such observers need it")
+        self.Ed = None if known_input is None else np.stack([o.Ed for o in observers])
+        self.known_input = known_input
         self.K = _rows("K", K, self.Ad.shape[-1])
         self.N = gain("N", N)
         self.estimate: np.ndarray | None = None
@@ -138,4 +145,6 @@ class ObserverBasedFeedback(Controller):
         innovation = y - (self.Cd * x_hat).sum(axis=-1)
         self.estimate = ((self.Ad @ x_hat[..., None])[..., 0]
                          + self.Bd * np.asarray(u_applied, float)[:, None] + self.L * innovation[:, None])
+        if self.known_input is not None:
+            self.estimate += self.Ed * np.asarray(self.known_input(y), float)[:, None]
         self._pending = None

@@ -85,7 +85,9 @@ class Observer:
 
         x̂_{k+1} = Ad x̂_k + Bd u_k + L (y_k − Cd x̂_k),   e_{k+1} = (Ad − L Cd) e_k.
 
-    Ad, Bd, Cd: zero-order-hold model (Bd, Cd, L of shape (nx,)).
+    Ad, Bd, Cd: zero-order-hold model (Bd, Cd, L of shape (nx,)). Ed (shape (nx,), or None): the
+    column of a known input w held over the period, e.g. a load computed from the measured y; the
+    update then adds Ed w_k.
     """
 
     period: float
@@ -93,21 +95,27 @@ class Observer:
     Bd: np.ndarray
     Cd: np.ndarray
     L: np.ndarray
+    Ed: np.ndarray | None = None
 
     def poles(self) -> np.ndarray:
         """z-plane eigenvalues of the estimation error dynamics Ad − L Cd."""
         return np.linalg.eigvals(self.Ad - np.outer(self.L, self.Cd))
 
 
-def design_observer(sys: ct.StateSpace, period: float, poles) -> Observer:
+def design_observer(sys: ct.StateSpace, period: float, poles, E=None) -> Observer:
     """Observer for the continuous joint model sys, its poles given in continuous time.
 
     The plant is discretised by ZOH (ct.c2d) and the poles mapped by z = exp(s T); L comes from
-    pole placement on the dual pair (Adᵀ, Cdᵀ).
+    pole placement on the dual pair (Adᵀ, Cdᵀ). E (shape (nx,)): the column of a known input of
+    the model, ẋ = A x + B u + E w, discretised with B (w held over the period as u is).
     """
     _siso(sys)
-    d = ct.c2d(sys, period, method="zoh")
+    B = np.asarray(sys.B)
+    if E is not None:
+        B = np.column_stack([B, np.asarray(E, dtype=float).ravel()])
+    d = ct.c2d(ct.ss(sys.A, B, sys.C, np.zeros((1, B.shape[1]))), period, method="zoh")
     z = np.exp(np.asarray(poles, dtype=complex).ravel() * period)
     L = _place(d.A.T, d.C.T, z)
-    return Observer(period=float(period), Ad=np.asarray(d.A), Bd=np.asarray(d.B).ravel(),
-                    Cd=np.asarray(d.C).ravel(), L=L)
+    Bd = np.asarray(d.B)
+    return Observer(period=float(period), Ad=np.asarray(d.A), Bd=Bd[:, 0].copy(), Cd=np.asarray(d.C).ravel(),
+                    L=L, Ed=None if E is None else Bd[:, 1].copy())

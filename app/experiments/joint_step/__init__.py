@@ -31,13 +31,13 @@ from app.experiments.joint_step.quantities import QUANTITIES, quantity
 from app.experiments.joint_step.run import JointStepResult, run_joint_step
 from app.experiments.joint_step.simulate import (make_joint_controller, metrics, preload_controller, reference_for,
                                                  rest_state, run_job, settle_time, simulate)
-from app.experiments.joint_step.spec import (ACTUATOR_FIELDS, ANTIWINDUP, CONTROLLERS, JOINT_STEP_PARAMS, REFERENCES,
-                                             STATE_SPACE, JointStep, load)
+from app.experiments.joint_step.spec import (ACTUATOR_FIELDS, ANTIWINDUP, CONTROLLERS, JOINT_STEP_PARAMS, OBSERVER_MODELS,
+                                             PREFILTER, REFERENCES, STATE_SPACE, JointStep, load)
 
 
 TYPE = ExperimentType(
     name="joint-step", request_type=JointStep, params=JOINT_STEP_PARAMS, controllers=tuple(CONTROLLERS),
-    references=REFERENCES, choices={"antiwindup": ANTIWINDUP}, quantities=QUANTITIES, from_lesson=from_lesson,
+    references=REFERENCES, choices={"antiwindup": ANTIWINDUP, "prefilter": PREFILTER, "observer_model": OBSERVER_MODELS}, quantities=QUANTITIES, from_lesson=from_lesson,
     analyse=analyse, run_job=run_job, simulation=simulation, values_of=values_of, cli=cli)
 
 __all__ = [
@@ -46,5 +46,5 @@ __all__ = [
     "state_gains", "with_actuator", "with_gear", "from_lesson", "lesson_choice", "values_of", "QUANTITIES",
     "quantity", "JointStepResult", "run_joint_step", "make_joint_controller", "metrics", "preload_controller",
     "reference_for", "rest_state", "run_job", "settle_time", "simulate", "ACTUATOR_FIELDS", "ANTIWINDUP",
-    "CONTROLLERS", "JOINT_STEP_PARAMS", "REFERENCES", "STATE_SPACE", "JointStep", "load",
+    "CONTROLLERS", "JOINT_STEP_PARAMS", "OBSERVER_MODELS", "PREFILTER", "REFERENCES", "STATE_SPACE", "JointStep", "load",
 ]

@@ -17,7 +17,7 @@ import numpy as np
 
 from app.analysis import linear
 from app.analysis.step import step_response
-from app.experiments.joint_step.design import end_load, resolve
+from app.experiments.joint_step.design import end_load, prefilter_time, resolve
 from app.experiments.joint_step.simulate import run_job
 from app.experiments.joint_step.spec import JointStep
 from app.physics.robot import Robot, load_robot
@@ -96,11 +96,19 @@ def _locus(loop: linear.JointLoop, gain: str) -> linear.RootLocus:
 
 
 
-def _predicted_metrics(loop: linear.JointLoop, step: float, t: np.ndarray) -> linear.StepMetrics:
-    """linear.step_metrics on the times t, with the fast step response above. A joint that is
-    not stepped (step 0, e.g. a lesson's other joint moving) has no overshoot, settling or rise
-    time: those are None (their ratios to the final value are not defined)."""
+def reference_response(exp: JointStep, loop: linear.JointLoop) -> ct.TransferFunction:
+    """Θ/Θ* of the loop, after the prefilter 1/(1 + T s) when it is on (design.prefilter_time)."""
     F = linear.closed_loop_reference(loop)
+    T = prefilter_time(exp)
+    return F * ct.tf([1.0], [T, 1.0]) if T > 0 else F
+
+
+def _predicted_metrics(loop: linear.JointLoop, step: float, t: np.ndarray,
+                       F: ct.TransferFunction | None = None) -> linear.StepMetrics:
+    """linear.step_metrics on the times t of Θ/Θ* = F (default: the loop's, without prefilter),
+    with the fast step response above. A joint that is not stepped (step 0, e.g. a lesson's other joint moving) has no overshoot, settling or rise
+    time: those are None (their ratios to the final value are not defined)."""
+    F = linear.closed_loop_reference(loop) if F is None else F
     y = step * step_response(F, t)
     final = step * float(np.real(ct.dcgain(F)))
     if step == 0 or final == 0 or not math.isfinite(final):
@@ -129,8 +137,9 @@ def analyse(exp: JointStep) -> Analysis:
     poles = linear.closed_loop_poles(loop)
     eps = linear.eps_pos(loop, d_loop)
     t = np.linspace(0.0, exp.duration, PREDICTION_POINTS)
-    theta = exp.step * step_response(linear.closed_loop_reference(loop), t) - (eps or 0.0)
-    metrics = _predicted_metrics(loop, exp.step, _metrics_horizon(poles, exp.duration)) if stable else \
+    F = reference_response(exp, loop)
+    theta = exp.step * step_response(F, t) - (eps or 0.0)
+    metrics = _predicted_metrics(loop, exp.step, _metrics_horizon(poles, exp.duration), F) if stable else \
         linear.StepMetrics(None, None, None, None, None, None, False, t, theta)
     return Analysis(exp, tuple(loops), d0, q0, stable, poles, linear.zeta_wn(loop), eps, t, theta,
                     metrics, j_eff_range(exp.robot, k))

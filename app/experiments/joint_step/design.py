@@ -9,7 +9,8 @@ import numpy as np
 
 from app.analysis import linear
 from app.control.state_space import joint_state_space, lqr_gains, place_gains
-from app.experiments.joint_step.spec import ACTUATOR_FIELDS, ANTIWINDUP, CONTROLLERS, REFERENCES, STATE_SPACE, JointStep
+from app.experiments.joint_step.spec import (ACTUATOR_FIELDS, ANTIWINDUP, CONTROLLERS, OBSERVER_MODELS, PREFILTER, REFERENCES,
+                                             STATE_SPACE, JointStep)
 from app.params import ParamError
 from app.physics.robot import Robot
 
@@ -83,6 +84,12 @@ def resolve(exp: JointStep) -> tuple[JointStep, list[linear.JointLoop]]:
         raise ParamError(f"unknown reference {exp.reference!r}; allowed: {', '.join(REFERENCES)}")
     if exp.antiwindup not in ANTIWINDUP:
         raise ParamError(f"unknown antiwindup {exp.antiwindup!r}; allowed: {', '.join(ANTIWINDUP)}")
+    if exp.prefilter not in PREFILTER:
+        raise ParamError(f"unknown prefilter {exp.prefilter!r}; allowed: {', '.join(PREFILTER)}")
+    if exp.prefilter == "on" and exp.reference != "step":
+        raise ParamError(f"the prefilter filters a step reference, not {exp.reference!r}")
+    if exp.observer_model not in OBSERVER_MODELS:
+        raise ParamError(f"unknown observer_model {exp.observer_model!r}; allowed: {', '.join(OBSERVER_MODELS)}")
     changed = {f: getattr(exp, f) for f in ACTUATOR_FIELDS + ("v_max",) if getattr(exp, f) is not None}
     if changed:
         robot = with_actuator(robot, exp.joint, **changed)
@@ -125,6 +132,15 @@ def resolve(exp: JointStep) -> tuple[JointStep, list[linear.JointLoop]]:
         raise ParamError(f"step = {step:g} rad (motor) takes joint {k + 1} to {q1k:g} rad, outside its limits "
                          f"{lo:g} … {hi:g} rad: allowed step {(lo - q0[k]) / act.r:g} … {(hi - q0[k]) / act.r:g} rad")
     return replace(exp, Kp=loops[k].Kp, Kd=loops[k].Kd, Ki=loops[k].Ki, J_eff=loops[k].J_eff, step=step), loops
+
+
+def prefilter_time(exp: JointStep) -> float:
+    """T of the prefilter 1/(1 + T s) on θ* of a resolved experiment: T = K_p/K_i, the zero of
+    the PI on the error (T_i of the standard form, T_i' of the series form when K_d = 0), which
+    the prefilter cancels; 0 when it is off or there is no integral."""
+    if exp.prefilter != "on" or not exp.Ki:
+        return 0.0
+    return float(exp.Kp / exp.Ki)
 
 
 def end_pose(exp: JointStep) -> np.ndarray:

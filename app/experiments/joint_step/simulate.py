@@ -6,12 +6,12 @@ import control as ct
 import numpy as np
 
 from app.analysis import linear
-from app.control import GravityFeedforward, ObserverBasedFeedback, StateFeedback, make_controller
-from app.control.state_space import design_observer
-from app.experiments.joint_step.design import joint_model, resolve
+from app.control import GravityFeedforward, StateFeedback, make_controller
+from app.experiments.joint_step.design import prefilter_time, resolve
+from app.experiments.joint_step.observer import knows_load, make_observer_feedback, rest_estimate
 from app.experiments.joint_step.spec import CONTROLLERS, STATE_SPACE, JointStep
 from app.physics.simulator import SimResult, Simulator
-from app.references import Quintic, Ramp, Step
+from app.references import FilteredStep, Quintic, Ramp, Step
 
 
 def settle_time(loops: list[linear.JointLoop]) -> float:
@@ -36,14 +36,7 @@ def make_joint_controller(exp: JointStep, loops: list[linear.JointLoop]):
         N = K[:, 0]  # the joint is type 1: N = K₁ gives no step error
         if kind != "observer":
             return StateFeedback(exp.period, K, N)
-        observers = []
-        for lp in loops:
-            sys = joint_model(lp.actuator, lp.J_eff)
-            poles = exp.obs_factor * linear.closed_loop_poles(lp)
-            if len(set(np.round(poles, 9))) < len(poles):  # a double pole: split it slightly
-                poles = poles * np.array([1.0, 1.05])
-            observers.append(design_observer(sys, exp.period, poles))
-        return ObserverBasedFeedback(exp.period, K, N, observers)
+        return make_observer_feedback(exp, loops)
     return make_controller(kind, exp.period, **gains)
 
 
@@ -60,6 +53,8 @@ def reference_for(exp: JointStep, q0: np.ndarray, t0: float):
         return Quintic(q0, q1, T=exp.T_move, t0=t0)
     if exp.reference == "pose":
         return Quintic(q0, exp.robot.poses[exp.target_pose], T=exp.T_move, t0=t0)
+    if prefilter_time(exp) > 0:
+        return FilteredStep(q0, q1, prefilter_time(exp), t0=t0)
     return Step(q0, q1, t0=t0)
 
 
@@ -90,7 +85,10 @@ def rest_state(exp: JointStep, loops: list[linear.JointLoop], q_ref: np.ndarray,
         v = R * r * load(q_ref) / Km
         return q_ref.copy(), v / R, v
     estimate = None
-    if exp.controller == "observer":
+    plain_observer = exp.controller == "observer" and not knows_load(exp)
+    if exp.controller == "observer" and knows_load(exp) and exp.d_ext:
+        return None                  # a load the observer does not know: let the arm settle
+    if plain_observer:
         if ctrl is None:
             ctrl = make_joint_controller(exp, loops)
         n_x = ctrl.Ad.shape[-1]
@@ -112,7 +110,9 @@ def rest_state(exp: JointStep, loops: list[linear.JointLoop], q_ref: np.ndarray,
         q_new = target - load(q) / stiffness
         if np.max(np.abs(q_new - q)) < 1e-13:
             v = gain * (target - q_new) / r
-            if exp.controller == "observer":
+            if exp.controller == "observer" and not plain_observer:
+                return q_new, v / R, rest_estimate(exp, q_new, v / R)
+            if plain_observer:
                 y = q_new / r
                 estimate = np.einsum("jik,jk->ji", M, ctrl.Bd * v[:, None] + ctrl.L * y[:, None])
                 return q_new, v / R, estimate

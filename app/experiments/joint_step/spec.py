@@ -25,6 +25,10 @@ STATE_SPACE = ("state_feedback", "observer", "lqr")
 REFERENCES = ("step", "ramp", "quintic", "pose")
 ACTUATOR_FIELDS = ("R", "L", "Km", "Kb", "Jm", "Bm")
 ANTIWINDUP = ("none", "clamp", "backcalc")
+PREFILTER = ("off", "on")     # on: θ* through 1/(1 + T_i s), T_i = K_p/K_i (pid, step reference)
+# what the observer's model holds besides J_eff θ̈ + B_eff θ̇ = (K_m/R) v (observer):
+# nothing; the gravity g(q) of the measured q as a known input; that and the current i (with L)
+OBSERVER_MODELS = ("reduced", "reduced+gravity", "full+gravity")
 
 JOINT_STEP_PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("Kp", 0.0, 1e4, "V/rad", "proportional gain (motor side)"),
@@ -79,6 +83,8 @@ class JointStep:
     T_move: float = 0.5
     tau: float = 0.0
     antiwindup: str = "none"
+    prefilter: str = "off"
+    observer_model: str = "reduced"
     noise: float = 0.0
     d_ext: float = 0.0
     v_max: float | None = None
