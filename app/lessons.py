@@ -39,7 +39,8 @@ from app.mathml import MathError, markdown_with_mathml  # noqa: F401  (re-export
 
 # The views a lesson may ask for; app/ui/views/ implements exactly these (a unit test checks).
 VIEW_NAMES = ("arm", "step_response", "root_locus_kp", "root_locus_kd", "bode", "readout", "exercise")
-VIEW_NAMES += ("pid_forms", "antiwindup_compare", "symmetric_optimum", "state_space_compare", "pole_map")
+VIEW_NAMES += ("pid_forms", "antiwindup_compare", "symmetric_optimum", "state_space_compare", "pole_map",
+               "observer_factors")
 VIEW_NAMES += ("motor_speed_step", "motor_bode", "motor_diagram", "motor_readout", "j_eff_motion", "disturbance_parts", "gear_sweep")
 VIEW_NAMES += ("structure_compare", "pole_zero", "voltage", "voltage_filter", "routh", "actions", "error_vs_gain", "ramp_error")
 VIEW_NAMES += ("block_diagram", "tracking_error", "xi2_parts", "table_error", "track_readout")

@@ -21,7 +21,7 @@ from app.figures.bode import bode, bode_spec, motor_bode_spec, pid_forms_spec
 from app.figures.common import (BLUE, FONT, GREEN, GREY, MAX_POINTS, ORANGE, RED, figure, fmt, placeholder,
                                 placeholder_spec, reference_trace, to_json)
 from app.figures.data import (DesignPoles, ErrorVsGain, Frame, JointMotion, LocusPlot, MotorReadout, PIDForms,
-                              Readout, Run, StepPlot, StructureCompare, StructureCurve, SymmetricOptimum)
+                              Readout, Run, StepPlot, StructureCompare, StructureCurve, SymmetricOptimum, LoopModels)
 from app.figures.diagram import Structure, block_diagram_spec
 from app.figures.locus import root_locus, root_locus_spec
 from app.figures.motion import disturbance_parts_spec, j_eff_motion_spec
@@ -30,7 +30,7 @@ from app.figures.pole_map import pole_map_spec, pole_zero_spec
 from app.figures.sweep import error_vs_gain_spec, gear_sweep_spec
 from app.figures.tables import (exercises, inertia_note, j_eff_note, motor_readout, pct, pid_forms_table, readout,
                                 routh_markdown, symmetric_optimum_text)
-from app.figures.time_response import (antiwindup_spec, motor_speed_step_spec, state_space_spec, step_response,
+from app.figures.time_response import (antiwindup_spec, motor_speed_step_spec, observer_factors_spec, state_space_spec, step_response,
                                        step_response_spec, structure_compare_spec, tracking_error_spec)
 from app.figures.voltage import saturated_intervals, voltage_spec
 
@@ -39,11 +39,11 @@ __all__ = [
     "BLUE", "FONT", "GREEN", "GREY", "MAX_POINTS", "ORANGE", "RED", "figure", "fmt", "placeholder",
     "placeholder_spec", "reference_trace", "to_json",
     "DesignPoles", "ErrorVsGain", "Frame", "JointMotion", "LocusPlot", "MotorReadout", "PIDForms", "Readout", "Run",
-    "StepPlot", "StructureCompare", "StructureCurve", "SymmetricOptimum",
+    "StepPlot", "StructureCompare", "StructureCurve", "SymmetricOptimum", "LoopModels",
     "Structure", "block_diagram_spec", "root_locus", "root_locus_spec", "disturbance_parts_spec",
     "j_eff_motion_spec", "motor_diagram_spec", "pole_map_spec", "pole_zero_spec", "error_vs_gain_spec",
     "gear_sweep_spec", "exercises", "inertia_note", "j_eff_note", "motor_readout", "pct", "pid_forms_table",
-    "readout", "routh_markdown", "symmetric_optimum_text", "antiwindup_spec", "motor_speed_step_spec",
+    "readout", "routh_markdown", "symmetric_optimum_text", "antiwindup_spec", "observer_factors_spec", "motor_speed_step_spec",
     "state_space_spec", "step_response", "step_response_spec", "structure_compare_spec", "tracking_error_spec",
     "saturated_intervals", "voltage_spec",
 ]

@@ -162,6 +162,21 @@ class SymmetricOptimum:
     pm_deg: float
 
 
+@dataclass(frozen=True)
+class LoopModels:
+    """The current loop on the reduced model and on the full one (with L): phase margin [deg] and
+    crossover [rad/s] of the open loop, overshoot [%] of the predicted step (prefilter included
+    when it is on). None where undefined (no crossover, unstable)."""
+
+    pm_reduced: float | None
+    wc_reduced: float | None
+    pm_full: float | None
+    wc_full: float | None
+    overshoot_reduced: float | None
+    overshoot_full: float | None
+    prefilter: bool
+
+
 @dataclass(frozen=True, eq=False)
 class DesignPoles:
     """A state-space design on the pole map: K = [K₁, K₂], its closed-loop poles and, for the

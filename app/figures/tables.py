@@ -10,7 +10,7 @@ from app.analysis import linear
 from app.analysis.joint_loop import REDUCTION_LIMIT
 from app.analysis.routh import RouthResult
 from app.figures.common import GREEN, RED, _complex, fmt
-from app.figures.data import MotorReadout, PIDForms, Readout, SymmetricOptimum
+from app.figures.data import LoopModels, MotorReadout, PIDForms, Readout, SymmetricOptimum
 from app.figures.motion import J_SCALE, J_UNIT
 from app.mathml import markdown_with_mathml
 
@@ -130,16 +130,24 @@ def pid_forms_table(f: PIDForms) -> str:
     return out
 
 
-def symmetric_optimum_text(so: SymmetricOptimum, b: linear.BodeData | None) -> str:
-    """Markdown: the symmetric optimum `so` on the joint model, and the phase margin of the current
-    loop (b: its Bode data, None without a loop)."""
-    now = f"{fmt(b.pm)}° at ω_c = {fmt(b.wcp)} rad/s" if b is not None and math.isfinite(b.pm) else "—"
+def _or_dash(x: float | None, unit: str) -> str:
+    return f"{fmt(x)}{unit}" if x is not None and math.isfinite(x) else "—"
+
+
+def symmetric_optimum_text(so: SymmetricOptimum, m: LoopModels) -> str:
+    """Markdown: the symmetric optimum `so` on the joint model, and the current loop on the
+    reduced and the full model (m): phase margin, crossover, predicted overshoot."""
+    pf = " (prefilter on)" if m.prefilter else ""
     return (f"Joint model: K_v = K_m/(R B_eff) = {fmt(so.Kv)} rad/(V·s), T_1 = J_eff/B_eff = "
             f"{fmt(1000 * so.T1)} ms.\n\n"
             f"With a = {fmt(so.a)}: k' = {fmt(so.series.k)} V/rad, T_i' = a² T_1 = {fmt(1000 * so.series.Ti)} ms, "
             f"i.e. K_p = {fmt(so.parallel.Kp)} V/rad, K_i = {fmt(so.parallel.Ki)} V/(rad·s), K_d = 0; "
             f"ω_c = 1/(a T_1) = {fmt(so.wc)} rad/s, phase margin atan((a²−1)/(2a)) = {fmt(so.pm_deg)}°.\n\n"
-            f"Phase margin of the current loop: {now}.")
+            "The current loop:\n\n"
+            "| | reduced model | with L |\n|---|---|---|\n"
+            f"| phase margin | {_or_dash(m.pm_reduced, '°')} | {_or_dash(m.pm_full, '°')} |\n"
+            f"| crossover ω_c | {_or_dash(m.wc_reduced, ' rad/s')} | {_or_dash(m.wc_full, ' rad/s')} |\n"
+            f"| overshoot of the step{pf} | {_or_dash(m.overshoot_reduced, ' %')} | {_or_dash(m.overshoot_full, ' %')} |")
 
 
 def motor_readout(m: MotorReadout) -> str:

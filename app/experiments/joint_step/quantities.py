@@ -10,6 +10,7 @@ import numpy as np
 from app.analysis.joint_loop import reduction_check
 from app.experiments.base import Quantity
 from app.experiments.joint_step.analysis import eps_vel
+from app.experiments.joint_step.designs import loop_models, observer_gap
 from app.experiments.joint_step.motion import motion
 
 
@@ -43,8 +44,14 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
              lambda a, s: _finite(a.metrics.overshoot_pct) if a.stable else None),
     Quantity("settling_time_pred", "2 % settling time of the linear model", "s", "linear",
              lambda a, s: _finite(a.metrics.settling_time) if a.stable else None),
-    Quantity("phase_margin", "phase margin of the open loop", "deg", "linear",
+    Quantity("phase_margin", "phase margin of the open loop, reduced model (no L)", "deg", "linear",
              lambda a, s: _finite(a.bode.pm) if a.bode else None),
+    Quantity("phase_margin_full", "phase margin of the open loop with L (full model)", "deg", "linear",
+             lambda a, s: loop_models(a).pm_full),
+    Quantity("overshoot_pct_pred_full", "overshoot of the linear model with L", "%", "linear",
+             lambda a, s: _finite(loop_models(a).overshoot_full)),
+    Quantity("observer_gap", "largest gap |θ − θ_sf| of the observer-based step from the measured-state "
+             "feedback's, in % of the step", "%", "sim", lambda a, s: None if s is None else observer_gap(a)),
     Quantity("overshoot_pct", "overshoot of the simulated robot", "%", "sim", _sim("overshoot_pct")),
     Quantity("settling_time", "2 % settling time of the simulated robot", "s", "sim", _sim("settling_time")),
     Quantity("final_error", "final error θ* − θ of the simulated robot", "rad", "sim", _sim("final_error")),

@@ -4,7 +4,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from app.analysis import linear
-from app.experiments.joint_step.design import end_load, resolve
+from app.experiments.joint_step.analysis import _metrics_horizon, _predicted_metrics, reference_response
+from app.experiments.joint_step.design import end_load, prefilter_time, resolve
 from app.experiments.joint_step.simulate import metrics, simulate
 from app.experiments.joint_step.spec import STATE_SPACE, JointStep
 from app.physics.simulator import SimResult
@@ -45,10 +46,15 @@ def run_joint_step(exp: JointStep) -> JointStepResult:
         "duration": exp.duration, "period": exp.period, "dt": exp.dt, "coulomb": exp.coulomb,
         "reference": exp.reference,
     }
-    for name in ("rate", "T_move", "tau", "antiwindup", "noise", "d_ext", "gravity_ff") + \
-            (("wn_des", "zeta_des", "obs_factor", "Q_theta", "Q_omega", "R_u") if exp.controller in STATE_SPACE else ()):
+    for name in ("rate", "T_move", "tau", "antiwindup", "prefilter", "noise", "d_ext", "gravity_ff") + \
+            (("wn_des", "zeta_des", "obs_factor", "observer_model", "Q_theta", "Q_omega", "R_u")
+             if exp.controller in STATE_SPACE else ()):
         params[name] = getattr(exp, name)
     prediction = linear.prediction(loop, d0=d_loop, step=exp.step)
+    if prefilter_time(exp) > 0 and prediction["stable"]:     # the step through the prefilter
+        m = _predicted_metrics(loop, exp.step, _metrics_horizon(linear.closed_loop_poles(loop), exp.duration),
+                               reference_response(exp, loop))
+        prediction.update(overshoot_pct=m.overshoot_pct, settling_time=m.settling_time, rise_time=m.rise_time)
     if exp.reference == "ramp":
         prediction["eps_vel"] = linear.eps_vel(loop, d_loop, exp.rate)
     return JointStepResult(exp, loop, res, q_before, d0, params, metrics(exp, res, q_before), prediction)

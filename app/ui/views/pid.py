@@ -6,6 +6,8 @@ lesson whose experiment has the controller it needs, configured by the lesson's 
     symmetric_optimum    a button that tunes K_p, K_i (K_d = 0) by the symmetric optimum
     state_space_compare  the simulated step under pole placement, observer-based feedback and LQR
     pole_map             the closed-loop poles of those three designs and the observer's
+    observer_factors     the observer-based step at several observer factors beside the
+                         measured-state feedback (same K), for the experiment's observer model
 
 The extra simulations run in simulated(), in the session's worker thread; they are a few
 milliseconds each on short runs (the lesson keeps `duration` small).
@@ -19,7 +21,8 @@ from app.experiments.joint_step import ANTIWINDUP, STATE_SPACE
 from app.page import variants
 from app import figures
 from app.experiments.joint_step import Analysis, Simulation, plots
-from app.experiments.joint_step.designs import designs, pid_forms, symmetric_optimum_of
+from app.experiments.joint_step.designs import (OBSERVER_FACTORS, designs, gap_pct, loop_models, observer_jobs, pid_forms,
+                                                symmetric_optimum_of)
 from app.ui.views.base import PlotView, View, ViewContext
 
 
@@ -41,8 +44,9 @@ VIEWS = {
     "symmetric_optimum": _needs(PID, "SymmetricOptimumView"),
     "state_space_compare": _needs(STATE_SPACE, "StateSpaceCompareView"),
     "pole_map": _needs(STATE_SPACE, "PoleMapView"),
+    "observer_factors": _needs(STATE_SPACE, "ObserverFactorsView"),
 }
-PLOTS = ("pid_forms", "antiwindup_compare", "state_space_compare", "pole_map")
+PLOTS = ("pid_forms", "antiwindup_compare", "state_space_compare", "pole_map", "observer_factors")
 
 
 
@@ -113,6 +117,29 @@ class PoleMapView(PlotView):
         self.show(figures.pole_map_spec(plots.pole_map(_designs(a))))
 
 
+def _factors(a: Analysis) -> tuple[float, ...]:
+    return tuple(sorted(set(OBSERVER_FACTORS) | {float(a.exp.obs_factor)}))
+
+
+class ObserverFactorsView(PlotView):
+    title = "Observer poles"
+    time_axes = ("x", "x2")
+
+    def variants(self, a: Analysis) -> list:
+        return observer_jobs(a, _factors(a))
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        jobs = observer_jobs(a, _factors(a))
+        sims = [variants.simulation_of(a, e, lp) for e, lp in jobs]
+        keys = ["sf"] + [f"{f:g}" for f in _factors(a)]
+        runs = plots.runs(a, dict(zip(keys, sims)))
+        sf = sims[0]
+        gaps = {k: gap_pct(sf.theta, x.theta, a.exp.step) if sf.metrics["stable"] and x.metrics["stable"] else None
+                for k, x in zip(keys[1:], sims[1:])}
+        self.show(figures.observer_factors_spec(plots.frame(a), runs, gaps, a.exp.observer_model,
+                                                f"{a.exp.obs_factor:g}"))
+
+
 class SymmetricOptimumView(View):
     """A number a > 1 and a button: K_p, K_i of the symmetric-optimum PI on the current joint
     model (K_d = 0) are written to the sliders, which recomputes the page."""
@@ -155,7 +182,7 @@ class SymmetricOptimumView(View):
 
     def _show(self, a: Analysis) -> None:
         try:
-            text = figures.symmetric_optimum_text(symmetric_optimum_of(a, float(self.factor.value)), a.bode)
+            text = figures.symmetric_optimum_text(symmetric_optimum_of(a, float(self.factor.value)), loop_models(a))
         except ValueError as exc:
             text = str(exc)
         if self.md.content != text:
