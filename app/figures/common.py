@@ -89,7 +89,13 @@ def _thin(x: np.ndarray, *ys: np.ndarray, n: int = MAX_POINTS) -> list[np.ndarra
 
 
 def reference_trace(frame) -> dict:
-    """The step θ* − θ*(0⁻) over the run (a data.Frame), dotted grey, on the first axes."""
+    """The step θ* − θ*(0⁻) over the run (a data.Frame), dotted grey, on the first axes; through
+    the prefilter 1/(1 + T s) when the frame has one."""
+    if frame.prefilter > 0:
+        t = np.linspace(0.0, frame.duration, 200)
+        return {"type": "scatter", "x": t, "y": frame.step * (1 - np.exp(-t / frame.prefilter)), "mode": "lines",
+                "name": "reference θ* after the prefilter", "line": {"color": GREY, "width": 1.5, "dash": "dot"},
+                "xaxis": "x", "yaxis": "y"}
     return {"type": "scatter", "x": np.array([0.0, 0.0, frame.duration]),
             "y": np.array([0.0, frame.step, frame.step]),
             "mode": "lines", "name": "reference θ*", "line": {"color": GREY, "width": 1.5, "dash": "dot"},

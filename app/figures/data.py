@@ -21,13 +21,15 @@ from app.physics.motor import Actuator
 @dataclass(frozen=True)
 class Frame:
     """What a time response is drawn against: the stepped joint (0-based), the step θ* − θ*(0⁻)
-    [rad], the run's length [s], the drive's limit v_max [V] and the sampling period dt [s]."""
+    [rad], the run's length [s], the drive's limit v_max [V], the sampling period dt [s] and the
+    time constant T [s] of a prefilter 1/(1 + T s) on the step (0: none)."""
 
     joint: int
     step: float
     duration: float
     v_max: float
     dt: float = 0.0
+    prefilter: float = 0.0
 
 
 @dataclass(frozen=True, eq=False)

@@ -432,3 +432,17 @@ def test_gain_shapes_and_reset_are_checked():
         PID(1e-3, 1.0, 1.0).output(0.0, np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1))
     with pytest.raises(ValueError, match="derivative='measurement'"):
         PID(1e-3, 1.0, 1.0, 0.1, tau=0.01)
+
+
+def test_clamping_follows_the_sign_of_the_error_not_of_the_integral():
+    """Saturated high with e > 0 but a negative integral term: the error would push further into
+    the saturation, so the integral is frozen (a rule on the integral's sign would integrate)."""
+    ctrl = PID(T_AW, KP_AW, KI_AW, antiwindup="clamp")
+    ctrl.integral0 = np.array([-1.0])
+    ctrl.reset(1)
+    run(ctrl, np.full((10, 1), E_AW), clip=U_MAX)             # demand 5 − 1 = 4 > u_max
+    assert ctrl.integral[0] == -1.0
+    ctrl.integral0 = np.array([3.0])
+    ctrl.reset(1)
+    run(ctrl, np.full((10, 1), -0.5), clip=U_MAX)             # demand 2.5 > u_max, e < 0: integrates
+    assert ctrl.integral[0] == pytest.approx(3.0 - KI_AW * 0.5 * 10 * T_AW, rel=1e-12)

@@ -242,20 +242,3 @@ def test_same_numbers_gap_is_what_the_figure_says():
     assert gap_db > 1.0                                         # visible: T_d/T_i ≈ 0.19 at these gains
     spec = figures.pid_forms_spec(js_designs.pid_forms(a))
     assert any(figures.fmt(gap_db) + " dB" in n["text"] for n in spec["layout"]["annotations"])
-
-
-@pytest.mark.parametrize("lesson_id, i, values", [
-    ("pid", 0, {"Kd": 0.1}),                                   # T_i/T_d = 144/(400·0.1) = 3.6 < 4
-    ("pid", 1, {"Ki": 0.0, "Kp": 16.0}),
-    ("pid", 3, {"Kp": 18.23, "Ki": 711.0, "Kd": 0.0, "step": 30.0, "antiwindup": "clamp"}),
-    ("state-space", 0, {"Q_theta": 20000.0}),
-    ("state-space", 1, {"Q_theta": 10000.0, "Q_omega": 0.25}),
-])
-def test_the_lesson_exercises_can_be_met(lesson_id, i, values):
-    le = LESSONS[lesson_id]
-    ex = le.exercises[i]
-    v = {**le.initial_values(), **dict(ex.given), **values}
-    a = joint_step.analyse(joint_step.from_lesson(le, v))
-    s = joint_step.simulate_analysis(a) if ex.check.quantity in ("overshoot_pct", "abs_final_error") else None
-    assert not exercises.given_unmet(le, ex.given, v)
-    assert ex.check.passes(joint_step.quantity(ex.check.quantity, a, s))

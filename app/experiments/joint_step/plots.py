@@ -9,6 +9,7 @@ from app.analysis import coupling, linear
 from app.analysis.joint_loop import reduction_check
 from app.experiments.joint_step import loops as lp
 from app.experiments.joint_step.analysis import Analysis, Simulation
+from app.experiments.joint_step.design import prefilter_time
 from app.experiments.joint_step.designs import Design
 from app.experiments.joint_step.motion import motion
 from app.experiments.joint_step.motor import final_speed, full_model_loop, motor_comparison, speed_without_back_emf
@@ -18,7 +19,7 @@ SWEEP_POINTS = 200           # gear ratios of the sweep, 1/200 … 1
 
 def frame(a: Analysis) -> figures.Frame:
     exp = a.exp
-    return figures.Frame(exp.joint, exp.step, exp.duration, a.actuator.v_max, exp.dt)
+    return figures.Frame(exp.joint, exp.step, exp.duration, a.actuator.v_max, exp.dt, prefilter_time(exp))
 
 
 def run(a: Analysis, s: Simulation | None) -> figures.Run | None:
