@@ -446,3 +446,13 @@ def test_clamping_follows_the_sign_of_the_error_not_of_the_integral():
     ctrl.reset(1)
     run(ctrl, np.full((10, 1), -0.5), clip=U_MAX)             # demand 2.5 > u_max, e < 0: integrates
     assert ctrl.integral[0] == pytest.approx(3.0 - KI_AW * 0.5 * 10 * T_AW, rel=1e-12)
+
+
+def test_a_backward_difference_multiplies_white_noise_by_sqrt2_kd_over_t():
+    """pd-tacho's statement: Kd (e_k − e_{k−1})/T of white noise σ has the deviation √2 Kd σ/T
+    (two independent samples subtracted), not Kd σ/T; within 2 % on 200 000 samples."""
+    from app.control.pd import filtered_difference
+    Kd, T, sigma = 0.05, 1e-3, 0.01
+    e = np.random.default_rng(3).normal(0.0, sigma, 200_001)
+    d = filtered_difference(np.array(Kd), np.array(0.0), T, e[1:], e[:-1], np.zeros(e.size - 1))
+    assert np.std(d) == pytest.approx(math.sqrt(2) * Kd * sigma / T, rel=0.02)
