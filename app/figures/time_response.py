@@ -197,16 +197,18 @@ def observer_factors_spec(frame: Frame, runs: dict[str, Run], gaps: dict[str, fl
     max |θ − θ_sf| in % of the step per factor; model: the observer's model, for the title."""
     palette = [RED, ORANGE, GREEN, GREY, BLUE]
     styles = {"sf": (BLUE, "solid")}
-    names = {"sf": "measured state (no observer)"}
+    names = {"sf": "measured state"}
     for i, f in enumerate(k for k in runs if k != "sf"):
         styles[f] = (palette[i % len(palette)], "dash")
         gap = gaps.get(f)
-        names[f] = f"observer ×{f}, gap {'—' if gap is None else f'{gap:.2f} %'}"
-    data, cuts = _overlay_traces(frame, runs, styles, names, chosen, "the slider's", 3, 2)
+        names[f] = f"×{f} (gap {'—' if gap is None else f'{gap:.2f} %'})"
+    data, cuts = _overlay_traces(frame, runs, styles, names, chosen, "slider", 3, 2)
     notes = [_note(f"{names[k]}: UNSTABLE", y=0.98 - 0.08 * i)
              for i, (k, cut) in enumerate(cuts) if cut or not runs[k].stable]
-    return _spec(data, _overlay_layout(f"Observer poles × factor, observer model: {model}",
-                                       frame.duration, frame.v_max, notes))
+    layout = _overlay_layout(f"Observer poles = factor × the loop's; model: {model}", frame.duration,
+                             frame.v_max, notes)
+    layout["legend"]["font"] = {"size": 10}
+    return _spec(data, layout)
 
 
 def _overlay_layout(title: str, duration: float, v_max: float, notes: list) -> dict:

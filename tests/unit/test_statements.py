@@ -178,3 +178,20 @@ def test_an_exact_observer_is_not_excited_by_the_input_nor_by_a_known_load():
             worst = max(worst, float(np.max(np.abs(ctrl.estimate[0] - x))))
         runs[name] = worst
     assert runs["told"] < 1e-10 and runs["plain"] > 1e-3
+
+
+def test_the_observer_factors_figure_draws_the_runs_and_their_gaps():
+    import plotly.graph_objects as go
+    from app.page import variants
+    a = analysis("state-space", obs_factor=1.0)
+    jobs = designs.observer_jobs(a, designs.OBSERVER_FACTORS)
+    sims = [variants.simulation_of(a, e, lp) for e, lp in jobs]
+    keys = ["sf"] + [f"{f:g}" for f in designs.OBSERVER_FACTORS]
+    gaps = {k: designs.gap_pct(sims[0].theta, s.theta, a.exp.step) for k, s in zip(keys[1:], sims[1:])}
+    spec = figures.observer_factors_spec(plots.frame(a), plots.runs(a, dict(zip(keys, sims))), gaps, "reduced", "1")
+    go.Figure(spec)
+    figures.to_json(spec)
+    assert gaps["1"] == pytest.approx(joint_step.quantity("observer_gap", a, joint_step.simulate_analysis(a)), rel=1e-9)
+    names = [t["name"] for t in spec["data"] if t.get("legendgroup") == "1"]
+    assert f"gap {gaps['1']:.2f} %" in names[0] and "(slider)" in names[0]
+    assert sum(1 for t in spec["data"] if t.get("showlegend", True)) == 1 + len(keys)      # θ* and one per run
