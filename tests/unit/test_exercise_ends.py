@@ -97,6 +97,11 @@ def test_the_check_passes_at_the_answer(lesson_id, i):
     assert not exercises.given_unmet(le, ex.given, values)
     value = _value(le, ex, values)
     assert ex.check.passes(value), f"{lesson_id} exercise {i + 1}: {value} at the answer, want {ex.check.describe()}"
+    # and as the page judges it: from the values the analysis ran with (choices included)
+    a = joint_step.analyse(joint_step.from_lesson(le, values))
+    s = joint_step.simulate_analysis(a) if joint_step.QUANTITIES[ex.check.quantity].kind == "sim" else None
+    state = exercises.evaluate(le, a, s, joint_step.values_of(a))[i]
+    assert state.passed and not state.missing, state
 
 
 # Q_θ = 0 gives the LQR no gain: the lesson's own run stays at rest and python-control's

@@ -114,6 +114,8 @@ def test_windup_at_30_rad():
     a = so_analysis(step=30.0)
     m = {aw: joint_step.run_joint_step(replace(a.exp, antiwindup=aw)).metrics for aw in joint_step.ANTIWINDUP}
     assert not m["none"]["stable"] or m["none"]["overshoot_pct"] is None               # no settled step
+    none = joint_step.simulate_analysis(a)                                               # the lesson's own: none
+    assert not none.metrics["stable"] and 1.7 < np.max(none.theta) / 30.0 < 2.0         # "nearly twice the step"
     assert 1.6 < m["clamp"]["overshoot_pct"] < 2.6                                      # "about 2 %"
     assert 6.5 < m["backcalc"]["overshoot_pct"] < 7.5                                   # "about 7 %"
 

@@ -26,7 +26,7 @@ from app.experiments.joint_step.analysis import (Analysis, JEff, Simulation, ana
                                                  ramp_load, simulate_analysis, simulation)
 from app.experiments.joint_step.design import (critical_kd, default_gains, desired_poles, end_load, end_pose,
                                                joint_model, resolve, state_gains, with_actuator, with_gear)
-from app.experiments.joint_step.lesson import from_lesson, lesson_choice, values_of
+from app.experiments.joint_step.lesson import CHOICE_FIELDS, from_lesson, lesson_choice, values_of
 from app.experiments.joint_step.quantities import QUANTITIES, quantity
 from app.experiments.joint_step.run import JointStepResult, run_joint_step
 from app.experiments.joint_step.simulate import (make_joint_controller, metrics, preload_controller, reference_for,
@@ -37,7 +37,7 @@ from app.experiments.joint_step.spec import (ACTUATOR_FIELDS, ANTIWINDUP, CONTRO
 
 TYPE = ExperimentType(
     name="joint-step", request_type=JointStep, params=JOINT_STEP_PARAMS, controllers=tuple(CONTROLLERS),
-    references=REFERENCES, choices={"antiwindup": ANTIWINDUP, "prefilter": PREFILTER, "observer_model": OBSERVER_MODELS}, quantities=QUANTITIES, from_lesson=from_lesson,
+    references=REFERENCES, choices=CHOICE_FIELDS, quantities=QUANTITIES, from_lesson=from_lesson,
     analyse=analyse, run_job=run_job, simulation=simulation, values_of=values_of, cli=cli)
 
 __all__ = [

@@ -5,7 +5,7 @@ import dataclasses
 import functools
 
 from app.experiments.joint_step.design import with_gear
-from app.experiments.joint_step.spec import JOINT_STEP_PARAMS, JointStep
+from app.experiments.joint_step.spec import ANTIWINDUP, JOINT_STEP_PARAMS, OBSERVER_MODELS, PREFILTER, JointStep
 from app.params import ParamError
 from app.physics.robot import Robot, load_robot
 
@@ -16,6 +16,7 @@ def _geared(robot_name: str, joint: int, r: float) -> Robot:
 
 
 _FIELDS = {f.name for f in dataclasses.fields(JointStep)}
+CHOICE_FIELDS = {"antiwindup": ANTIWINDUP, "prefilter": PREFILTER, "observer_model": OBSERVER_MODELS}
 
 
 def from_lesson(lesson, values: dict[str, float]) -> JointStep:
@@ -44,8 +45,11 @@ def lesson_choice(lesson, name: str):
     return next(c for c in lesson.choices if c.name == name)
 
 
-def values_of(a) -> dict[str, float]:
-    """The slider-nameable values the analysis ran with (resolved: every default filled)."""
+def values_of(a) -> dict[str, float | str]:
+    """The slider-nameable values the analysis ran with (resolved: every default filled), and
+    the text of each choice field (what an exercise's given may hold)."""
     out = {name: getattr(a.exp, name) for name in JOINT_STEP_PARAMS if name in _FIELDS}
     out["r"] = a.actuator.r
-    return {k: float(v) for k, v in out.items() if v is not None}
+    values: dict[str, float | str] = {k: float(v) for k, v in out.items() if v is not None}
+    values.update({name: getattr(a.exp, name) for name in CHOICE_FIELDS})
+    return values
