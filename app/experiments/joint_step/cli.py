@@ -6,7 +6,8 @@ from dataclasses import replace
 
 from app.experiments.joint_step.design import with_gear
 from app.experiments.joint_step.run import run_joint_step
-from app.experiments.joint_step.spec import ANTIWINDUP, CONTROLLERS, JOINT_STEP_PARAMS, REFERENCES, load
+from app.experiments.joint_step.spec import (ANTIWINDUP, CONTROLLERS, JOINT_STEP_PARAMS, OBSERVER_MODELS, PREFILTER,
+                                             REFERENCES, load)
 from app.params import ParamError, parse_assignments
 
 HELP = "step one joint's motor angle under gravity; the full robot with motors against the linear model"
@@ -21,6 +22,10 @@ def add_arguments(run: argparse.ArgumentParser) -> None:
                           "pose (every joint to --pose in T_move seconds)")
     run.add_argument("--pose", help="the named pose of --reference pose (e.g. qr for the PUMA)")
     run.add_argument("--antiwindup", default="none", choices=list(ANTIWINDUP), help="PID only")
+    run.add_argument("--prefilter", default="off", choices=list(PREFILTER),
+                     help="on: the step θ* through 1/(1 + T_i s), T_i = K_p/K_i (PID, step reference)")
+    run.add_argument("--observer-model", default="reduced", choices=list(OBSERVER_MODELS),
+                     help="what the observer's model holds (observer only)")
     run.add_argument("--set", action="append", metavar="NAME=VALUE",
                      help=", ".join(JOINT_STEP_PARAMS) + " (motor side, SI)")
     run.add_argument("--duration", type=float, default=2.0, help="seconds after the step")
@@ -35,7 +40,8 @@ def run(args: argparse.Namespace) -> dict:
     if args.robot not in list_robots():
         raise ParamError(f"unknown robot {args.robot!r}; allowed: {', '.join(list_robots())}")
     exp = load(args.robot, joint=args.joint - 1, controller=args.controller, duration=args.duration,
-               reference=args.reference, antiwindup=args.antiwindup, target_pose=args.pose,
+               reference=args.reference, antiwindup=args.antiwindup, prefilter=args.prefilter,
+               observer_model=args.observer_model, target_pose=args.pose,
                **{k: v for k, v in values.items() if k != "r"})
     if "r" in values:
         exp = replace(exp, robot=with_gear(exp.robot, exp.joint, values["r"]))
