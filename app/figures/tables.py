@@ -171,7 +171,7 @@ def motor_readout(m: MotorReadout) -> str:
         f"| J = J_eff (design) | {fmt(J / J_SCALE)} {J_UNIT} |",
         f"| L/R (electrical) | {fmt(1e3 * act.L / act.R)} ms |",
         f"| J/B_m · J/B_eff (mechanical) | {fmt(1e3 * tau_mech)} ms · {fmt(1e3 * J / act.B_eff)} ms |",
-        f"| (L/R)/(J/B_m), the notes' test | {fmt(c.ratio)} (want < {REDUCTION_LIMIT:g}) |",
+        f"| (L/R)/(J/B_m), the notes' L/R ≪ J_m/B_m with J | {fmt(c.ratio)} (want < {REDUCTION_LIMIT:g}) |",
         f"| \\|mech. pole\\| / \\|elec. pole\\| | {fmt(chk.pole_ratio)} (want < {REDUCTION_LIMIT:g}) |",
     ]
     red = ", ".join(_complex(p) for p in m.poles_reduced)

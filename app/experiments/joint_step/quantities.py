@@ -59,7 +59,7 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
     Quantity("peak_voltage", "largest armature voltage |v| of the simulation", "V", "sim", _sim("peak_voltage")),
     Quantity("eps_vel", "ε_vel of the course formula on the ramp θ̇₁ = rate (linear model)", "rad", "linear",
              lambda a, s: eps_vel(a)),
-    Quantity("reduction_ratio", "(L/R)/(J_eff/B_m), the notes' test of the reduced motor model", "", "linear",
+    Quantity("reduction_ratio", "(L/R)/(J_eff/B_m): the notes' test L/R ≪ J_m/B_m with the design inertia J_eff", "", "linear",
              lambda a, s: a.actuator.reduction_ratio(a.exp.J_eff)),
     Quantity("pole_ratio", "|mechanical pole| / |electrical pole| of the motor with its load", "", "linear",
              lambda a, s: reduction_check(a.actuator, a.exp.J_eff).pole_ratio),
