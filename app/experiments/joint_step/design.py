@@ -137,7 +137,9 @@ def resolve(exp: JointStep) -> tuple[JointStep, list[linear.JointLoop]]:
 def prefilter_time(exp: JointStep) -> float:
     """T of the prefilter 1/(1 + T s) on θ* of a resolved experiment: T = K_p/K_i, the zero of
     the PI on the error (T_i of the standard form, T_i' of the series form when K_d = 0), which
-    the prefilter cancels; 0 when it is off or there is no integral."""
+    the prefilter cancels; 0 when it is off or there is no integral. With the derivative on the
+    error (pid_error) Θ/Θ* has the two zeros of K_p + K_i/s + K_d s instead, which this T
+    cancels only when K_d = 0."""
     if exp.prefilter != "on" or not exp.Ki:
         return 0.0
     return float(exp.Kp / exp.Ki)
