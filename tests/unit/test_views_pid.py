@@ -118,10 +118,26 @@ def test_symmetric_optimum_phase_margin(factor):
 def test_symmetric_optimum_meets_the_lesson_exercise():
     le = LESSONS["pid"]
     so = js_designs.symmetric_optimum_of(analysis("pid"), 2.0)
-    ex = next(e for e in le.exercises if e.check.quantity == "phase_margin")
+    ex = next(e for e in le.exercises if e.check.quantity == "so_a")
     kp_step, ki_step = le.slider("Kp").step, le.slider("Ki").step
     Kp, Ki = round(so.parallel.Kp / kp_step) * kp_step, round(so.parallel.Ki / ki_step) * ki_step
-    assert ex.check.passes(joint_step.quantity("phase_margin", analysis("pid", Kp=Kp, Ki=Ki, Kd=0.0), None))
+    a = analysis("pid", Kp=Kp, Ki=Ki, Kd=0.0)
+    assert ex.check.passes(joint_step.quantity("so_a", a, None))
+    assert joint_step.quantity("phase_margin", a, None) == pytest.approx(36.87, abs=0.2)
+
+
+@pytest.mark.parametrize("factor", [1.5, 2.0, 3.0])
+def test_so_a_is_the_symmetric_optimums_a_and_nothing_else(factor):
+    so = js_designs.symmetric_optimum_of(analysis("pid"), factor).parallel
+    a = analysis("pid", Kp=so.Kp, Ki=so.Ki, Kd=0.0)
+    assert joint_step.quantity("so_a", a, None) == pytest.approx(factor, rel=1e-9)
+    # the same margin by another PI (K_i held at 400, K_p lowered until 36.9°) is not a symmetric optimum
+    from scipy.optimize import brentq
+    pm = lambda kp: analysis("pid", Kp=kp, Ki=400.0, Kd=0.0).bode.pm - 36.87          # noqa: E731
+    kp = brentq(pm, 5.0, 12.0)
+    other = analysis("pid", Kp=kp, Ki=400.0, Kd=0.0)
+    assert other.bode.pm == pytest.approx(36.87, abs=0.01)
+    assert joint_step.quantity("so_a", other, None) is None
 
 
 # --- anti-windup ------------------------------------------------------------------------------------

@@ -34,6 +34,20 @@ def _ti_td(a) -> float | None:
     return lp.Kp**2 / (lp.Ki * lp.Kd) if lp.Ki > 0 and lp.Kd > 0 and lp.Kp > 0 else None
 
 
+SO_PEAK_TOL = 0.03           # the crossover is "at the phase peak" within 3 %
+
+
+def _so_a(a) -> float | None:
+    """a = √(T_i'/T_1) of a PI (K_d = 0, T_i' = K_p/K_i, T_1 = J_eff/B_eff) whose crossover on the
+    reduced model is its phase peak 1/√(T_i' T_1) within SO_PEAK_TOL: the symmetric optimum's a;
+    None for any other loop."""
+    lp = a.loop
+    if lp.Kd != 0 or lp.Ki <= 0 or lp.Kp <= 0 or a.bode is None or not math.isfinite(a.bode.wcp):
+        return None
+    Ti, T1 = lp.Kp / lp.Ki, lp.J_eff / a.actuator.B_eff
+    return math.sqrt(Ti / T1) if abs(a.bode.wcp * math.sqrt(Ti * T1) - 1) <= SO_PEAK_TOL else None
+
+
 QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
     Quantity("zeta", "ζ of the closed loop (linear model)", "", "linear",
              lambda a, s: a.zeta_wn[0] if a.zeta_wn else None),
@@ -46,6 +60,8 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
              lambda a, s: _finite(a.metrics.settling_time) if a.stable else None),
     Quantity("phase_margin", "phase margin of the open loop, reduced model (no L)", "deg", "linear",
              lambda a, s: _finite(a.bode.pm) if a.bode else None),
+    Quantity("so_a", "a = √(T_i′/T_1) of a PI whose crossover is its phase peak (else none): the "
+             "symmetric optimum's a", "", "linear", lambda a, s: _so_a(a)),
     Quantity("phase_margin_full", "phase margin of the open loop with L (full model)", "deg", "linear",
              lambda a, s: loop_models(a).pm_full),
     Quantity("overshoot_pct_pred_full", "overshoot of the linear model with L", "%", "linear",
