@@ -11,7 +11,7 @@ from app.analysis import ziegler_nichols as zn
 from app.analysis.joint_loop import REDUCTION_LIMIT
 from app.analysis.routh import RouthResult
 from app.figures.common import GREEN, RED, _complex, fmt
-from app.figures.data import ModelStability, MotorReadout, PIDForms, Readout, SymmetricOptimum, ZieglerNicholsPanel
+from app.figures.data import LoopModels, ModelStability, MotorReadout, PIDForms, Readout, SymmetricOptimum, ZieglerNicholsPanel
 from app.figures.motion import J_SCALE, J_UNIT
 from app.mathml import markdown_with_mathml
 
@@ -215,16 +215,24 @@ def pid_forms_table(f: PIDForms) -> str:
     return out
 
 
-def symmetric_optimum_text(so: SymmetricOptimum, b: linear.BodeData | None) -> str:
-    """Markdown: the symmetric optimum `so` on the joint model, and the phase margin of the current
-    loop (b: its Bode data, None without a loop)."""
-    now = f"{fmt(b.pm)}° at ω_c = {fmt(b.wcp)} rad/s" if b is not None and math.isfinite(b.pm) else "—"
+def _or_dash(x: float | None, unit: str) -> str:
+    return f"{fmt(x)}{unit}" if x is not None and math.isfinite(x) else "—"
+
+
+def symmetric_optimum_text(so: SymmetricOptimum, m: LoopModels) -> str:
+    """Markdown: the symmetric optimum `so` on the joint model, and the current loop on the
+    reduced and the full model (m): phase margin, crossover, predicted overshoot."""
+    pf = " (prefilter on)" if m.prefilter else ""
     return (f"Joint model: K_v = K_m/(R B_eff) = {fmt(so.Kv)} rad/(V·s), T_1 = J_eff/B_eff = "
             f"{fmt(1000 * so.T1)} ms.\n\n"
             f"With a = {fmt(so.a)}: k' = {fmt(so.series.k)} V/rad, T_i' = a² T_1 = {fmt(1000 * so.series.Ti)} ms, "
             f"i.e. K_p = {fmt(so.parallel.Kp)} V/rad, K_i = {fmt(so.parallel.Ki)} V/(rad·s), K_d = 0; "
             f"ω_c = 1/(a T_1) = {fmt(so.wc)} rad/s, phase margin atan((a²−1)/(2a)) = {fmt(so.pm_deg)}°.\n\n"
-            f"Phase margin of the current loop: {now}.")
+            "The current loop:\n\n"
+            "| | reduced model | with L |\n|---|---|---|\n"
+            f"| phase margin | {_or_dash(m.pm_reduced, '°')} | {_or_dash(m.pm_full, '°')} |\n"
+            f"| crossover ω_c | {_or_dash(m.wc_reduced, ' rad/s')} | {_or_dash(m.wc_full, ' rad/s')} |\n"
+            f"| overshoot of the step{pf} | {_or_dash(m.overshoot_reduced, ' %')} | {_or_dash(m.overshoot_full, ' %')} |")
 
 
 def load_speed_drop(act) -> float:
@@ -254,7 +262,7 @@ def motor_readout(m: MotorReadout) -> str:
         f"| J = J_eff (design) | {fmt(J / J_SCALE)} {J_UNIT} |",
         f"| L/R (electrical) | {fmt(1e3 * act.L / act.R)} ms |",
         f"| J/B_m · J/B_eff (mechanical) | {fmt(1e3 * tau_mech)} ms · {fmt(1e3 * J / act.B_eff)} ms |",
-        f"| (L/R)/(J/B_m), the notes' test | {fmt(c.ratio)} (want < {REDUCTION_LIMIT:g}) |",
+        f"| (L/R)/(J/B_m), the notes' L/R ≪ J_m/B_m with J | {fmt(c.ratio)} (want < {REDUCTION_LIMIT:g}) |",
         f"| \\|mech. pole\\| / \\|elec. pole\\| | {fmt(chk.pole_ratio)} (want < {REDUCTION_LIMIT:g}) |",
         f"| speed lost to a constant link load, r R/(R B_m + K_b K_m) | {fmt(load_speed_drop(act))} rad/s per N·m "
         f"(without back-emf: {fmt(act.r / act.Bm) if act.Bm > 0 else '∞'}) |",

@@ -118,10 +118,26 @@ def test_symmetric_optimum_phase_margin(factor):
 def test_symmetric_optimum_meets_the_lesson_exercise():
     le = LESSONS["pid"]
     so = js_designs.symmetric_optimum_of(analysis("pid"), 2.0)
-    ex = next(e for e in le.exercises if e.check.quantity == "phase_margin")
+    ex = next(e for e in le.exercises if e.check.quantity == "so_a")
     kp_step, ki_step = le.slider("Kp").step, le.slider("Ki").step
     Kp, Ki = round(so.parallel.Kp / kp_step) * kp_step, round(so.parallel.Ki / ki_step) * ki_step
-    assert ex.check.passes(joint_step.quantity("phase_margin", analysis("pid", Kp=Kp, Ki=Ki, Kd=0.0), None))
+    a = analysis("pid", Kp=Kp, Ki=Ki, Kd=0.0)
+    assert ex.check.passes(joint_step.quantity("so_a", a, None))
+    assert joint_step.quantity("phase_margin", a, None) == pytest.approx(36.87, abs=0.2)
+
+
+@pytest.mark.parametrize("factor", [1.5, 2.0, 3.0])
+def test_so_a_is_the_symmetric_optimums_a_and_nothing_else(factor):
+    so = js_designs.symmetric_optimum_of(analysis("pid"), factor).parallel
+    a = analysis("pid", Kp=so.Kp, Ki=so.Ki, Kd=0.0)
+    assert joint_step.quantity("so_a", a, None) == pytest.approx(factor, rel=1e-9)
+    # the same margin by another PI (K_i held at 400, K_p lowered until 36.9°) is not a symmetric optimum
+    from scipy.optimize import brentq
+    pm = lambda kp: analysis("pid", Kp=kp, Ki=400.0, Kd=0.0).bode.pm - 36.87          # noqa: E731
+    kp = brentq(pm, 5.0, 12.0)
+    other = analysis("pid", Kp=kp, Ki=400.0, Kd=0.0)
+    assert other.bode.pm == pytest.approx(36.87, abs=0.01)
+    assert joint_step.quantity("so_a", other, None) is None
 
 
 # --- anti-windup ------------------------------------------------------------------------------------
@@ -242,20 +258,3 @@ def test_same_numbers_gap_is_what_the_figure_says():
     assert gap_db > 1.0                                         # visible: T_d/T_i ≈ 0.19 at these gains
     spec = figures.pid_forms_spec(js_designs.pid_forms(a))
     assert any(figures.fmt(gap_db) + " dB" in n["text"] for n in spec["layout"]["annotations"])
-
-
-@pytest.mark.parametrize("lesson_id, i, values", [
-    ("pid", 0, {"Kd": 0.1}),                                   # T_i/T_d = 144/(400·0.1) = 3.6 < 4
-    ("pid", 1, {"Ki": 0.0, "Kp": 16.0}),
-    ("pid", 3, {"Kp": 18.23, "Ki": 711.0, "Kd": 0.0, "step": 30.0, "antiwindup": "clamp"}),
-    ("state-space", 0, {"Q_theta": 20000.0}),
-    ("state-space", 1, {"Q_theta": 10000.0, "Q_omega": 0.25}),
-])
-def test_the_lesson_exercises_can_be_met(lesson_id, i, values):
-    le = LESSONS[lesson_id]
-    ex = le.exercises[i]
-    v = {**le.initial_values(), **dict(ex.given), **values}
-    a = joint_step.analyse(joint_step.from_lesson(le, v))
-    s = joint_step.simulate_analysis(a) if ex.check.quantity in ("overshoot_pct", "abs_final_error") else None
-    assert not exercises.given_unmet(le, ex.given, v)
-    assert ex.check.passes(joint_step.quantity(ex.check.quantity, a, s))

@@ -12,6 +12,7 @@ from app.analysis.joint_loop import reduction_check
 from app.experiments.base import Quantity
 from app.experiments.joint_step.analysis import eps_vel
 from app.experiments.joint_step import tuning
+from app.experiments.joint_step.designs import loop_models, observer_gap
 from app.experiments.joint_step.motion import motion
 
 
@@ -45,6 +46,20 @@ def _zn_deviation(a) -> float | None:
     return None if t is None else zn.deviation(a.loop.Kp, a.loop.Ki, a.loop.Kd, t)
 
 
+SO_PEAK_TOL = 0.03           # the crossover is "at the phase peak" within 3 %
+
+
+def _so_a(a) -> float | None:
+    """a = √(T_i'/T_1) of a PI (K_d = 0, T_i' = K_p/K_i, T_1 = J_eff/B_eff) whose crossover on the
+    reduced model is its phase peak 1/√(T_i' T_1) within SO_PEAK_TOL: the symmetric optimum's a;
+    None for any other loop."""
+    lp = a.loop
+    if lp.Kd != 0 or lp.Ki <= 0 or lp.Kp <= 0 or a.bode is None or not math.isfinite(a.bode.wcp):
+        return None
+    Ti, T1 = lp.Kp / lp.Ki, lp.J_eff / a.actuator.B_eff
+    return math.sqrt(Ti / T1) if abs(a.bode.wcp * math.sqrt(Ti * T1) - 1) <= SO_PEAK_TOL else None
+
+
 QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
     Quantity("zeta", "ζ of the closed loop (linear model)", "", "linear",
              lambda a, s: a.zeta_wn[0] if a.zeta_wn else None),
@@ -55,8 +70,16 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
              lambda a, s: _finite(a.metrics.overshoot_pct) if a.stable else None),
     Quantity("settling_time_pred", "2 % settling time of the linear model", "s", "linear",
              lambda a, s: _finite(a.metrics.settling_time) if a.stable else None),
-    Quantity("phase_margin", "phase margin of the open loop", "deg", "linear",
+    Quantity("phase_margin", "phase margin of the open loop, reduced model (no L)", "deg", "linear",
              lambda a, s: _finite(a.bode.pm) if a.bode else None),
+    Quantity("so_a", "a = √(T_i′/T_1) of a PI whose crossover is its phase peak (else none): the "
+             "symmetric optimum's a", "", "linear", lambda a, s: _so_a(a)),
+    Quantity("phase_margin_full", "phase margin of the open loop with L (full model)", "deg", "linear",
+             lambda a, s: loop_models(a).pm_full),
+    Quantity("overshoot_pct_pred_full", "overshoot of the linear model with L", "%", "linear",
+             lambda a, s: _finite(loop_models(a).overshoot_full)),
+    Quantity("observer_gap", "largest gap |θ − θ_sf| of the observer-based step from the measured-state "
+             "feedback's, in % of the step", "%", "sim", lambda a, s: None if s is None else observer_gap(a)),
     Quantity("overshoot_pct", "overshoot of the simulated robot", "%", "sim", _sim("overshoot_pct")),
     Quantity("settling_time", "2 % settling time of the simulated robot", "s", "sim", _sim("settling_time")),
     Quantity("final_error", "final error θ* − θ of the simulated robot", "rad", "sim", _sim("final_error")),
@@ -64,7 +87,7 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
     Quantity("peak_voltage", "largest armature voltage |v| of the simulation", "V", "sim", _sim("peak_voltage")),
     Quantity("eps_vel", "ε_vel of the course formula on the ramp θ̇₁ = rate (linear model)", "rad", "linear",
              lambda a, s: eps_vel(a)),
-    Quantity("reduction_ratio", "(L/R)/(J_eff/B_m), the notes' test of the reduced motor model", "", "linear",
+    Quantity("reduction_ratio", "(L/R)/(J_eff/B_m): the notes' test L/R ≪ J_m/B_m with the design inertia J_eff", "", "linear",
              lambda a, s: a.actuator.reduction_ratio(a.exp.J_eff)),
     Quantity("pole_ratio", "|mechanical pole| / |electrical pole| of the motor with its load", "", "linear",
              lambda a, s: reduction_check(a.actuator, a.exp.J_eff).pole_ratio),

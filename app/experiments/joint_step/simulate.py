@@ -6,12 +6,12 @@ import control as ct
 import numpy as np
 
 from app.analysis import linear, settling
-from app.control import GravityFeedforward, ObserverBasedFeedback, StateFeedback, make_controller
-from app.control.state_space import design_observer
-from app.experiments.joint_step.design import joint_model, resolve
+from app.control import GravityFeedforward, StateFeedback, make_controller
+from app.experiments.joint_step.design import prefilter_time, resolve
+from app.experiments.joint_step.observer import knows_load, make_observer_feedback, rest_estimate
 from app.experiments.joint_step.spec import CONTROLLERS, STATE_SPACE, JointStep
 from app.physics.simulator import SimResult, Simulator
-from app.references import Quintic, Ramp, Step
+from app.references import FilteredStep, Quintic, Ramp, Step
 
 STEP_BAND = 0.02        # a step has settled within 2 % of its size (the settling time's band)
 ERROR_FLOOR = 1e-6      # rad (motor): an error this small counts as settled whatever its swing
@@ -39,14 +39,7 @@ def make_joint_controller(exp: JointStep, loops: list[linear.JointLoop]):
         N = K[:, 0]  # the joint is type 1: N = K₁ gives no step error
         if kind != "observer":
             return StateFeedback(exp.period, K, N)
-        observers = []
-        for lp in loops:
-            sys = joint_model(lp.actuator, lp.J_eff)
-            poles = exp.obs_factor * linear.closed_loop_poles(lp)
-            if len(set(np.round(poles, 9))) < len(poles):  # a double pole: split it slightly
-                poles = poles * np.array([1.0, 1.05])
-            observers.append(design_observer(sys, exp.period, poles))
-        return ObserverBasedFeedback(exp.period, K, N, observers)
+        return make_observer_feedback(exp, loops)
     return make_controller(kind, exp.period, **gains)
 
 
@@ -63,6 +56,8 @@ def reference_for(exp: JointStep, q0: np.ndarray, t0: float):
         return Quintic(q0, q1, T=exp.T_move, t0=t0)
     if exp.reference == "pose":
         return Quintic(q0, exp.robot.poses[exp.target_pose], T=exp.T_move, t0=t0)
+    if prefilter_time(exp) > 0:
+        return FilteredStep(q0, q1, prefilter_time(exp), t0=t0)
     return Step(q0, q1, t0=t0)
 
 
@@ -93,7 +88,10 @@ def rest_state(exp: JointStep, loops: list[linear.JointLoop], q_ref: np.ndarray,
         v = R * r * load(q_ref) / Km
         return q_ref.copy(), v / R, v
     estimate = None
-    if exp.controller == "observer":
+    plain_observer = exp.controller == "observer" and not knows_load(exp)
+    if exp.controller == "observer" and knows_load(exp) and exp.d_ext:
+        return None                  # a load the observer does not know: let the arm settle
+    if plain_observer:
         if ctrl is None:
             ctrl = make_joint_controller(exp, loops)
         n_x = ctrl.Ad.shape[-1]
@@ -115,7 +113,9 @@ def rest_state(exp: JointStep, loops: list[linear.JointLoop], q_ref: np.ndarray,
         q_new = target - load(q) / stiffness
         if np.max(np.abs(q_new - q)) < 1e-13:
             v = gain * (target - q_new) / r
-            if exp.controller == "observer":
+            if exp.controller == "observer" and not plain_observer:
+                return q_new, v / R, rest_estimate(exp, q_new, v / R)
+            if plain_observer:
                 y = q_new / r
                 estimate = np.einsum("jik,jk->ji", M, ctrl.Bd * v[:, None] + ctrl.L * y[:, None])
                 return q_new, v / R, estimate
@@ -192,8 +192,8 @@ def metrics(exp: JointStep, res: SimResult, q_before: float) -> dict:
     if not v.settled:
         return out
     out["final_error"] = float(err[-1])
-    if not stepped:          # a ramp has an error, not an overshoot; nor has a joint not stepped
-        return out
+    if not stepped or abs(y[-1]) <= 1e-9 * abs(exp.step):   # a ramp has an error, not an overshoot;
+        return out                                          # nor has a joint not stepped, or not moved
     info = ct.step_info(y, T=res.t[after], yfinal=y[-1])
     out["overshoot_pct"] = float(info["Overshoot"])
     out["settling_time"] = float(info["SettlingTime"])
