@@ -13,13 +13,20 @@
       - question: Keep $K_p = 20$ V/rad and set $K_d$ for $\\zeta = 1$.
         given: {Kp: 20}
         check: {quantity: zeta, target: 1.0, tol: 0.02}
+      - question: Make the run settle in under 0.3 s with less than 5 % overshoot.
+        check:                  # a list: every condition must hold (each is shown with its value)
+          - {quantity: settling_time, max: 0.3}
+          - {quantity: overshoot_pct, min: 0, max: 5}
+      - question: Type the $K_d$ that gives $\\zeta = 1$ at this $K_p$.
+        answer: {quantity: kd_critical, tol: 0.002, label: "K_d [V·s/rad]"}   # a box the student types in
     ---
     Lesson text, with $inline$ and $$display$$ LaTeX math.
 
 Everything is checked when the lessons are loaded (at server start): a refusal is a LessonError
 "lessons/x.md:LINE: field 'sliders[2].max': …" pointing at the offending YAML node. Nothing in a
 lesson file is ever executed: checks are declarative (a quantity of the scenario's experiment type
-compared with a number), views are names looked up in VIEW_NAMES, slider names are the
+compared with a number, or all of a list of them; an answer the student types compared with a
+quantity the current run computes, e.g. the course formula's value), views are names looked up in VIEW_NAMES, slider names are the
 experiment type's parameters (app.experiments.registry looks the type up by scenario.experiment).
 Math is converted to MathML here, on the server, once (latex2mathml).
 """
@@ -58,8 +65,9 @@ _SCENARIO_KEYS = {"experiment": True, "joint": True, "controller": True, "durati
 _SLIDER_KEYS = {"name": True, "symbol": True, "unit": True, "min": True, "max": True, "step": True,
                 "initial": True, "group": False, "scale": False}
 _CHOICE_KEYS = {"name": True, "label": True, "options": True, "initial": True, "group": False}
-_EXERCISE_KEYS = {"question": True, "check": True, "given": False}
+_EXERCISE_KEYS = {"question": True, "check": False, "answer": False, "given": False}
 _CHECK_KEYS = {"quantity": True, "target": False, "tol": False, "min": False, "max": False}
+_ANSWER_KEYS = {"quantity": True, "label": True, "tol": False, "rel": False}
 _ID_RE = re.compile(r"^[a-z0-9][a-z0-9-]{0,63}$")
 _CHAPTER_RE = re.compile(r"^(I|II|III)(\.\d+){0,3}$")
 
@@ -131,13 +139,44 @@ class Check:
 
 
 @dataclass(frozen=True)
+class Answer:
+    """A number the student types (an answer box on the page), right when it is within tol of the
+    quantity's value at the current run (or within rel × |value|): e.g. the K_d the course's
+    formula gives at the current K_p. label: the box's label, e.g. "K_d [V·s/rad]" (the quantity's
+    unit)."""
+
+    quantity: str
+    label: str
+    tol: float | None = None
+    rel: float | None = None
+
+    def passes(self, typed: float | None, value: float | None) -> bool:
+        if typed is None or value is None or not (math.isfinite(typed) and math.isfinite(value)):
+            return False
+        return abs(typed - value) <= (self.tol if self.tol is not None else self.rel * abs(value))
+
+    @property
+    def step(self) -> float:
+        """The box's increment: a tenth of the tolerance's decade (so the box keeps the digits that count)."""
+        tol = self.tol if self.tol is not None else 0.01
+        return 10.0 ** math.floor(math.log10(tol)) / 10
+
+
+@dataclass(frozen=True)
 class Exercise:
-    """question: Markdown with the math already converted to MathML. given: slider values the
-    exercise holds fixed (name → SI value; met within half a slider step)."""
+    """question: Markdown with the math already converted to MathML. checks: conditions on the
+    run that must all hold; answer: a typed number checked too (either may be absent, not both).
+    given: slider values the exercise holds fixed (name → SI value; met within half a slider step)."""
 
     question: str
-    check: Check
+    checks: tuple[Check, ...]
     given: tuple[tuple[str, float | str], ...] = ()   # slider values (SI) and choices' texts
+    answer: Answer | None = None
+
+    @property
+    def check(self) -> Check:
+        """The first condition (the only one of most exercises)."""
+        return self.checks[0]
 
 
 @dataclass(frozen=True)
@@ -437,25 +476,59 @@ def _choice(doc: _Doc, raw: Any, i: int) -> Choice:
     return Choice(name, _text(doc, c["label"], f"{path}.label"), tuple(options), c["initial"], group)
 
 
+def _quantity(doc: _Doc, name: Any, path: str) -> str:
+    quantities = doc.etype.quantities
+    if name not in quantities:
+        raise doc.error(path, f"unknown quantity {name!r} of {doc.etype.name} (allowed: {', '.join(quantities)})")
+    return name
+
+
+def _check(doc: _Doc, raw: Any, path: str) -> Check:
+    c = _keys(doc, raw, path, _CHECK_KEYS)
+    quantity = _quantity(doc, c["quantity"], f"{path}.quantity")
+    values = {k: _number(doc, c[k], f"{path}.{k}") for k in ("target", "tol", "min", "max") if k in c}
+    if ("target" in values) != ("tol" in values):
+        raise doc.error(path, "give target and tol together")
+    if "target" in values and ("min" in values or "max" in values):
+        raise doc.error(path, "give either target + tol or min/max, not both")
+    if not values:
+        raise doc.error(path, "give target + tol, or min and/or max")
+    if "tol" in values and not values["tol"] > 0:
+        raise doc.error(f"{path}.tol", f"must be > 0, got {values['tol']:g}")
+    if "min" in values and "max" in values and not values["min"] < values["max"]:
+        raise doc.error(f"{path}.max", f"must be above min = {values['min']:g}, got {values['max']:g}")
+    return Check(quantity, **values)
+
+
+def _checks(doc: _Doc, raw: Any, path: str) -> tuple[Check, ...]:
+    """check: one condition (a mapping) or a list of conditions that must all hold."""
+    if isinstance(raw, list):
+        if not raw:
+            raise doc.error(path, "must be a condition {quantity: …} or a non-empty list of them")
+        return tuple(_check(doc, c, f"{path}[{j}]") for j, c in enumerate(raw))
+    return (_check(doc, raw, path),)
+
+
+def _answer(doc: _Doc, raw: Any, path: str) -> Answer:
+    a = _keys(doc, raw, path, _ANSWER_KEYS)
+    quantity = _quantity(doc, a["quantity"], f"{path}.quantity")
+    if ("tol" in a) == ("rel" in a):
+        raise doc.error(path, "give tol (absolute, in the quantity's unit) or rel (a fraction of the value), one of them")
+    key = "tol" if "tol" in a else "rel"
+    bound = _number(doc, a[key], f"{path}.{key}")
+    if not bound > 0 or (key == "rel" and not bound < 1):
+        raise doc.error(f"{path}.{key}", f"must be > 0{' and < 1' if key == 'rel' else ''}, got {bound:g}")
+    return Answer(quantity, _text(doc, a["label"], f"{path}.label"), **{key: bound})
+
+
 def _exercise(doc: _Doc, raw: Any, i: int, sliders: dict[str, Slider], choices: dict[str, Choice]) -> Exercise:
     path = f"exercises[{i}]"
     e = _keys(doc, raw, path, _EXERCISE_KEYS)
     question = _math(doc, _text(doc, e["question"], f"{path}.question"), f"{path}.question")
-    c = _keys(doc, e["check"], f"{path}.check", _CHECK_KEYS)
-    quantity = c["quantity"]
-    quantities = doc.etype.quantities
-    if quantity not in quantities:
-        raise doc.error(f"{path}.check.quantity", f"unknown quantity {quantity!r} of {doc.etype.name} "
-                                                   f"(allowed: {', '.join(quantities)})")
-    values = {k: _number(doc, c[k], f"{path}.check.{k}") for k in ("target", "tol", "min", "max") if k in c}
-    if ("target" in values) != ("tol" in values):
-        raise doc.error(f"{path}.check", "give target and tol together")
-    if "target" in values and ("min" in values or "max" in values):
-        raise doc.error(f"{path}.check", "give either target + tol or min/max, not both")
-    if not values:
-        raise doc.error(f"{path}.check", "give target + tol, or min and/or max")
-    if "tol" in values and not values["tol"] > 0:
-        raise doc.error(f"{path}.check.tol", f"must be > 0, got {values['tol']:g}")
+    if "check" not in e and "answer" not in e:
+        raise doc.error(path, "give a check (conditions on the run), an answer (a number the student types), or both")
+    checks = _checks(doc, e["check"], f"{path}.check") if "check" in e else ()
+    answer = _answer(doc, e["answer"], f"{path}.answer") if "answer" in e else None
     given = e.get("given") or {}
     if not isinstance(given, dict):
         raise doc.error(f"{path}.given", "must be a mapping of slider name: value")
@@ -475,7 +548,7 @@ def _exercise(doc: _Doc, raw: Any, i: int, sliders: dict[str, Slider], choices: 
             raise doc.error(gpath, f"{v:g} is outside the slider's range "
                                    f"{sliders[name].min:g} … {sliders[name].max:g}")
         pairs.append((name, v))
-    return Exercise(question, Check(quantity, **values), tuple(pairs))
+    return Exercise(question, checks, tuple(pairs), answer)
 
 
 def _yaml_error(exc: yaml.YAMLError, front: str, where: str) -> LessonError:

@@ -185,18 +185,38 @@ def _given(lesson, name: str, value) -> str:
 
 def exercises(lesson, states) -> list[tuple[str, bool]]:
     """Per exercise (app.page.exercises.evaluate's states): Markdown — the question and where
-    the current run stands — and whether the run meets it."""
+    the current run stands on each condition (and the typed answer) — and whether the run meets it."""
     out = []
     for st in states:
-        shown = fmt(st.value, unit=st.unit)
         if st.missing:
             need = ", ".join(_given(lesson, n, st.given[n]) for n in st.missing)
             state = f"○ First set {need}."
         elif st.waiting:
             state = "… waiting for the simulation"
-        elif st.passed:
-            state = f'<span style="color:{GREEN}">**✓ Done:**</span> {st.label} = {shown}.'
-        else:
-            state = f"○ Not yet: {st.label} = {shown}; wanted {st.wanted} {st.unit}".rstrip() + "."
+        elif len(st.conditions) == 1 and st.answer is None:
+            c = st.conditions[0]
+            shown = fmt(c.value, unit=c.unit)
+            if st.passed:
+                state = f'<span style="color:{GREEN}">**✓ Done:**</span> {c.label} = {shown}.'
+            else:
+                state = f"○ Not yet: {c.label} = {shown}; wanted {c.wanted} {c.unit}".rstrip() + "."
+        else:                        # several conditions and/or a typed answer: one line each
+            lines = [_condition(c) for c in st.conditions]
+            if st.answer is not None:
+                lines.append(_answer(st.answer))
+            head = [f'<span style="color:{GREEN}">**✓ Done.**</span>'] if st.passed else []
+            state = "\n\n".join(head + lines)
         out.append((f"**Exercise {st.number}.** {st.question}\n\n{state}", st.passed))
     return out
+
+
+def _condition(c) -> str:
+    wanted = f"{c.wanted} {c.unit}".rstrip()
+    return f"{'✓' if c.passed else '○'} {c.label} = {fmt(c.value, unit=c.unit)} (wanted {wanted})"
+
+
+def _answer(ans) -> str:
+    if ans.typed is None:
+        return f"○ Type your answer in the box {ans.label}."
+    mark = "✓ Right" if ans.passed else "○ Not yet right"
+    return f"{mark}: your answer {ans.label} = {fmt(ans.typed)}."

@@ -28,6 +28,14 @@ def _coupling_peak(a, s) -> float | None:
     return None if m is None else float(np.max(np.abs(m.parts.coupling)))
 
 
+def _step_voltage(a) -> float | None:
+    """K_p θ*: the voltage a loop with the derivative on the measurement (tacho, PID) asks for the
+    instant the step is applied, when θ̇ = 0 still — the largest of its linear response (None for
+    a derivative on the error, whose kick depends on the sampling and the filter)."""
+    lp = a.loop
+    return float(lp.Kp * a.exp.step) if lp.structure in ("tacho", "pid") else None
+
+
 def _ti_td(a) -> float | None:
     lp = a.loop
     return lp.Kp**2 / (lp.Ki * lp.Kd) if lp.Ki > 0 and lp.Kd > 0 and lp.Kp > 0 else None
@@ -50,6 +58,8 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
     Quantity("final_error", "final error θ* − θ of the simulated robot", "rad", "sim", _sim("final_error")),
     Quantity("abs_final_error", "|θ* − θ| at the end of the simulation", "rad", "sim", _sim("final_error", abs)),
     Quantity("peak_voltage", "largest armature voltage |v| of the simulation", "V", "sim", _sim("peak_voltage")),
+    Quantity("step_voltage_pred", "voltage K_p θ* the linear loop asks for at the step", "V", "linear",
+             lambda a, s: _step_voltage(a)),
     Quantity("eps_vel", "ε_vel of the course formula on the ramp θ̇₁ = rate (linear model)", "rad", "linear",
              lambda a, s: eps_vel(a)),
     Quantity("reduction_ratio", "(L/R)/(J_eff/B_m), the notes' test of the reduced motor model", "", "linear",

@@ -131,19 +131,39 @@ class ReadoutView(View):
 
 
 class ExerciseView(View):
-    """The lesson's exercises, each checked against every new result."""
+    """The lesson's exercises, each checked against every new result; an exercise that asks for a
+    number gets an answer box under its text (what is typed is checked at once, against the last run)."""
 
     def __init__(self, ctx: ViewContext):
         self.lesson = ctx.lesson
         self.values_of = experiment_type(ctx.lesson.scenario.experiment).values_of
+        self.answers: dict[int, float] = {}          # exercise index → the number typed (once typed)
+        self.boxes = {}
+        self._last: tuple | None = None
         with ctx.controls():
             self.folder = ctx.client.gui.add_folder("Exercises")
             with self.folder:
-                self.mds = [ctx.client.gui.add_markdown("…") for _ in ctx.lesson.exercises]
+                self.mds = []
+                for i, ex in enumerate(ctx.lesson.exercises):
+                    self.mds.append(ctx.client.gui.add_markdown("…"))
+                    if ex.answer is not None:
+                        self.boxes[i] = self._box(ctx, i, ex.answer)
         self.passed: list[bool] = [False] * len(self.mds)
 
+    def _box(self, ctx: ViewContext, i: int, answer):
+        box = ctx.client.gui.add_number(answer.label, 0.0, step=answer.step, hint="Your answer")
+
+        @box.on_update
+        def _(_event) -> None:
+            self.answers[i] = float(box.value)
+            if self._last is not None:
+                self._show(*self._last)
+        return box
+
     def _show(self, a: Analysis, s: Simulation | None) -> None:
-        results = figures.exercises(self.lesson, exercises.evaluate(self.lesson, a, s, self.values_of(a)))
+        self._last = (a, s)
+        states = exercises.evaluate(self.lesson, a, s, self.values_of(a), dict(self.answers))
+        results = figures.exercises(self.lesson, states)
         for md, (text, _) in zip(self.mds, results):
             if md.content != text:
                 md.content = text
