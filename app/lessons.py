@@ -17,17 +17,19 @@
         check:                  # a list: every condition must hold (each is shown with its value)
           - {quantity: settling_time, max: 0.3}
           - {quantity: overshoot_pct, min: 0, max: 5}
-      - question: Type the $K_d$ that gives $\\zeta = 1$ at this $K_p$.
-        answer: {quantity: kd_critical, tol: 0.002, label: "K_d [V·s/rad]"}   # a box the student types in
+      - question: Keep $K_d = 0$. Type the voltage the loop asks for at the step, then raise $v_{max}$ ….
+        given: {Kd: 0}
+        check: {quantity: settling_time, min: 0.09, max: 0.1}
+        answer: {quantity: step_voltage_pred, rel: 0.02, label: "v at the step [V]"}   # a box to type in
     ---
     Lesson text, with $inline$ and $$display$$ LaTeX math.
 
 Everything is checked when the lessons are loaded (at server start): a refusal is a LessonError
 "lessons/x.md:LINE: field 'sliders[2].max': …" pointing at the offending YAML node. Nothing in a
 lesson file is ever executed: checks are declarative (a quantity of the scenario's experiment type
-compared with a number, or all of a list of them; an answer the student types compared with a
-quantity the current run computes, e.g. the course formula's value), views are names looked up in VIEW_NAMES, slider names are the
-experiment type's parameters (app.experiments.registry looks the type up by scenario.experiment).
+compared with a number, or a list of such conditions that must all hold; an answer the student
+types, compared with a quantity the current run computes, e.g. the course formula's value), views
+are names looked up in VIEW_NAMES, slider names are the experiment type's parameters (app.experiments.registry looks the type up by scenario.experiment).
 Math is converted to MathML here, on the server, once (latex2mathml).
 """
 from __future__ import annotations

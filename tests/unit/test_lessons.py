@@ -169,6 +169,62 @@ def test_unknown_quantity_and_bad_check(tmp_path):
     assert "field 'exercises[0].check': give target and tol together" in refusal(tmp_path, text)
 
 
+CHECKS = """\
+  - question: Settle fast, without overshoot.
+    check:
+      - {{quantity: settling_time, max: 0.3}}
+      - {{quantity: overshoot_pct, min: 0, max: 5}}
+  - question: Type the voltage at the step.
+    answer: {{quantity: step_voltage_pred, rel: 0.02, label: "v [V]"}}
+---
+"""
+
+
+def with_checks(extra: str = CHECKS) -> str:
+    """GOOD with two more exercises: a list of conditions, and a typed answer."""
+    head, _, body = GOOD.format(id="t-lesson").partition("---\nSome text")
+    return head + extra.format() + "Some text" + body
+
+
+def test_a_list_of_conditions_and_a_typed_answer_load(tmp_path):
+    le = load_lesson(write(tmp_path, with_checks()))
+    both, typed = le.exercises[1], le.exercises[2]
+    assert [c.quantity for c in both.checks] == ["settling_time", "overshoot_pct"] and both.answer is None
+    assert both.checks[1].passes(4.9) and not both.checks[1].passes(5.1) and not both.checks[1].passes(-0.1)
+    assert typed.checks == () and typed.answer.quantity == "step_voltage_pred" and typed.answer.label == "v [V]"
+    assert typed.answer.passes(101.9, 100.0) and not typed.answer.passes(102.1, 100.0)
+    assert not typed.answer.passes(None, 100.0) and not typed.answer.passes(100.0, None)
+    assert le.exercises[0].check is le.exercises[0].checks[0]      # one condition: the mapping as before
+
+
+@pytest.mark.parametrize("old, new, field, words", [
+    ("settling_time, max: 0.3", "happiness, max: 0.3", "exercises[1].check[0].quantity", "unknown quantity 'happiness'"),
+    ("min: 0, max: 5}", "min: 9, max: 5}", "exercises[1].check[1].max", "must be above min = 9"),
+    ("min: 0, max: 5}", "min: 0, max: 5, colour: red}", "exercises[1].check[1].colour", "unknown field"),
+    ("rel: 0.02,", "rel: 2,", "exercises[2].answer.rel", "must be > 0 and < 1"),
+    ("rel: 0.02,", "tol: 1, rel: 0.02,", "exercises[2].answer", "give tol"),
+    (', label: "v [V]"', "", "exercises[2].answer", "missing field 'label'"),
+    ("quantity: step_voltage_pred", "quantity: happiness", "exercises[2].answer.quantity", "unknown quantity"),
+])
+def test_bad_conditions_and_answers_are_refused_with_their_line(tmp_path, old, new, field, words):
+    text = with_checks()
+    assert text.count(old) == 1
+    text = text.replace(old, new)
+    msg = refusal(tmp_path, text)
+    assert f"t-lesson.md:{line_of(text, new or 'Type the voltage') + (1 if not new else 0)}: field '{field}'" in msg, msg
+    assert words in msg, msg
+
+
+def test_an_exercise_needs_a_check_or_an_answer(tmp_path):
+    text = with_checks().replace("    answer: {quantity: step_voltage_pred, rel: 0.02, label: \"v [V]\"}\n", "")
+    msg = refusal(tmp_path, text)
+    assert f"t-lesson.md:{line_of(text, 'Type the voltage')}: field 'exercises[2]': give a check" in msg
+    text = with_checks().replace("    check:\n      - {quantity: settling_time, max: 0.3}\n"
+                                 "      - {quantity: overshoot_pct, min: 0, max: 5}\n", "    check: []\n")
+    msg = refusal(tmp_path, text)
+    assert f"t-lesson.md:{line_of(text, 'check: []')}: field 'exercises[1].check': must be a condition" in msg
+
+
 def test_missing_field_and_wrong_id(tmp_path):
     text = GOOD.format(id="t-lesson").replace("title: A test lesson\n", "")
     assert "field '(front matter)': missing field 'title'" in refusal(tmp_path, text)
