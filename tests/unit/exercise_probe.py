@@ -15,7 +15,9 @@ LESSONS = load_lessons()
 
 def _needs_sim(lesson) -> bool:
     quantities = get(lesson.scenario.experiment).quantities
-    return any(quantities[c.quantity].kind == "sim" for ex in lesson.exercises for c in ex.checks)
+    names = [c.quantity for ex in lesson.exercises for c in ex.checks]
+    names += [ex.answer.quantity for ex in lesson.exercises if ex.answer is not None]
+    return any(quantities[n].kind == "sim" for n in names)
 
 
 @functools.lru_cache(maxsize=512)

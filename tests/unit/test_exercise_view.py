@@ -84,3 +84,16 @@ def test_each_condition_is_shown_with_its_value_and_band():
     a, s, st = states("geared-joint", values_for("geared-joint", 2, Ki=90))
     text, ok = figures.exercises(le, st)[2]
     assert ok and "✓ Done." in text and text.count("✓") == 3
+
+
+def test_an_exercise_may_hold_a_choice():
+    """joint-step's values_of carries the anti-windup, as the page's evaluate needs for a given choice."""
+    from app.experiments import joint_step
+    from app.page.exercises import given_unmet
+
+    le = LESSONS["pid"]
+    a = joint_step.analyse(joint_step.from_lesson(le, {**le.initial_values(), "antiwindup": "clamp"}))
+    values = joint_step.values_of(a)
+    assert values["antiwindup"] == "clamp"
+    assert given_unmet(le, (("antiwindup", "clamp"), ("step", 10.0)), values) == []
+    assert given_unmet(le, (("antiwindup", "backcalc"),), values) == ["antiwindup"]

@@ -172,6 +172,9 @@ def test_geared_joint_3_integral_action_quick_enough_yet_modest_overshoot():
         assert passes("geared-joint", 2, Ki=Ki), Ki
     for wrong in (0, 10, round(0.6 * ki_lo / 5) * 5, grid(1.3 * ki_hi, 5), 400, 800, 2000):
         assert not passes("geared-joint", 2, Ki=wrong), wrong
+    for Ki in (grid(ki_lo, 5), 100.0):     # "dies out roughly like e^{−(K_i/K_p) t}": the slow pole
+        slow = min(abs(p.real) for p in np.roots([J, act.B_eff + Kd * k, Kp * k, Ki * k]))
+        assert slow == pytest.approx(Ki / Kp, rel=0.2), Ki
     s = state("geared-joint", 2, Ki=800)
     assert s.conditions[0].passed and not s.conditions[1].passed       # accurate, yet 45 % overshoot
 

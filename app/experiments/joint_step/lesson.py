@@ -44,8 +44,9 @@ def lesson_choice(lesson, name: str):
     return next(c for c in lesson.choices if c.name == name)
 
 
-def values_of(a) -> dict[str, float]:
-    """The slider-nameable values the analysis ran with (resolved: every default filled)."""
+def values_of(a) -> dict[str, float | str]:
+    """The slider-nameable values the analysis ran with (resolved: every default filled), and the
+    choices' texts (the anti-windup), so that an exercise may hold a choice too."""
     out = {name: getattr(a.exp, name) for name in JOINT_STEP_PARAMS if name in _FIELDS}
     out["r"] = a.actuator.r
-    return {k: float(v) for k, v in out.items() if v is not None}
+    return {**{k: float(v) for k, v in out.items() if v is not None}, "antiwindup": a.exp.antiwindup}
