@@ -219,4 +219,4 @@ def _answer(ans) -> str:
     if ans.typed is None:
         return f"○ Type your answer in the box {ans.label}."
     mark = "✓ Right" if ans.passed else "○ Not yet right"
-    return f"{mark}: your answer {ans.label} = {fmt(ans.typed)}."
+    return f"{mark}: your answer {ans.label} = {fmt(ans.typed, digits=6)}."

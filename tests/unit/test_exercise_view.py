@@ -67,7 +67,7 @@ def test_the_answer_box_checks_what_is_typed_against_the_last_run():
     assert "✓ 2 % settling time of the simulated robot" in text            # the condition holds, shown with its value
     box.value = 2400.0
     box.updates[0](None)
-    assert view.passed[2] and "✓ Right: your answer v at the step [V] = 2.4×10³" in client.gui.markdowns[2].content
+    assert view.passed[2] and "✓ Right: your answer v at the step [V] = 2400" in client.gui.markdowns[2].content
     box.value = 40.0                                                       # v_max is not what the design assumed
     box.updates[0](None)
     assert not view.passed[2] and "○ Not yet right" in client.gui.markdowns[2].content

@@ -1,0 +1,47 @@
+"""An exercise's answer box in the browser: the student types a number, the page checks it at
+once against the run on screen (accuracy, exercise 3: the voltage K_p θ* the linear design assumes,
+with v_max set so that the simulated settling condition holds)."""
+from __future__ import annotations
+
+import time
+
+from app.headless import browser as B
+from app.lessons import load_lessons
+
+from .conftest import wait_ready
+
+LESSON = load_lessons()["accuracy"]
+
+
+def _session(lab, before, timeout=10.0):
+    t_end = time.monotonic() + timeout
+    while time.monotonic() < t_end:
+        new = [s for cid, s in list(lab.sessions.items()) if cid not in before]
+        if new:
+            return new[-1]
+        time.sleep(0.02)
+    raise AssertionError("no session appeared for the page")
+
+
+def test_typed_answer_is_checked_in_the_page(open_page, lab, screenshot_dir):
+    lab.default_lesson = LESSON.id
+    before = set(lab.sessions)
+    page = open_page()
+    run = wait_ready(page)
+    session = _session(lab, before)
+    for name, value in (("Kp", 40.0), ("Kd", 0.256), ("step", 60.0), ("v_max", 170.0)):
+        session.slider(name).value = value              # as a drag: the slider's own callback runs
+        run = wait_ready(page, run=run + 1)
+    box = page.get_by_label("v at the step [V]")
+    box.scroll_into_view_if_needed()
+    assert page.get_by_text("Type your answer in the box v at the step [V]").count() == 1
+    box.fill("40")                                      # v_max: not what the design assumed
+    box.press("Enter")
+    page.get_by_text("Not yet right: your answer v at the step [V] = 40").wait_for(timeout=10_000)
+    box.fill("2400")
+    box.press("Enter")
+    page.get_by_text("Right: your answer v at the step [V] = 2400").wait_for(timeout=10_000)
+    assert page.get_by_text("✓ Done.").count() == 1
+    B.dismiss_notifications(page)
+    page.get_by_text("Exercise 3.").scroll_into_view_if_needed()
+    page.screenshot(path=str(screenshot_dir / "accuracy-answer-typed.png"))
