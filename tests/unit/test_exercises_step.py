@@ -13,6 +13,7 @@ import pinocchio as pin
 import pytest
 
 from exercise_probe import LESSONS, passes, state, states, values_for
+from app.experiments.joint_step import quantity
 from app.physics.robot import load_robot
 
 PENDULUM, PUMA = load_robot("pendulum"), load_robot("puma560")
@@ -79,6 +80,8 @@ def test_accuracy_2_the_smallest_kp_from_eps_vel():
 def test_accuracy_3_the_voltage_the_design_assumes_and_the_smallest_drive():
     v_step = 40 * 60                                                    # K_p θ*, θ̇ = 0 at the instant of the step
     a, s, _ = states("accuracy", values_for("accuracy", 2))
+    assert quantity("step_voltage_pred", a, None) == pytest.approx(v_step, rel=1e-12)
+    assert quantity("step_voltage_pred", states("pd-tacho", values_for("pd-tacho"))[0], None) is None  # a kick
     assert a.metrics.settling_time == pytest.approx(0.04, abs=0.006)     # "settles in about 0.04 s"
     assert s.metrics["peak_voltage"] == pytest.approx(40)                # "the drive saturates"
     # the smallest v_max on the 10 V grid, against the estimate of a drive that runs at its top speed
