@@ -17,9 +17,8 @@
         check:                  # a list: every condition must hold (each is shown with its value)
           - {quantity: settling_time, max: 0.3}
           - {quantity: overshoot_pct, min: 0, max: 5}
-      - question: Keep $K_d = 0$. Type the voltage the loop asks for at the step, then raise $v_{max}$ ….
-        given: {Kd: 0}
-        check: {quantity: settling_time, min: 0.09, max: 0.1}
+      - question: Type the voltage the loop asks for at the step, and find the smallest $v_{max}$ …
+        check: {quantity: settling_time, min: 0.09, max: 0.1}     # two-sided: "the smallest"
         answer: {quantity: step_voltage_pred, rel: 0.02, label: "v at the step [V]"}   # a box to type in
     ---
     Lesson text, with $inline$ and $$display$$ LaTeX math.
@@ -29,7 +28,8 @@ Everything is checked when the lessons are loaded (at server start): a refusal i
 lesson file is ever executed: checks are declarative (a quantity of the scenario's experiment type
 compared with a number, or a list of such conditions that must all hold; an answer the student
 types, compared with a quantity the current run computes, e.g. the course formula's value), views
-are names looked up in VIEW_NAMES, slider names are the experiment type's parameters (app.experiments.registry looks the type up by scenario.experiment).
+are names looked up in VIEW_NAMES, slider names are the experiment type's parameters
+(app.experiments.registry looks the type up by scenario.experiment).
 Math is converted to MathML here, on the server, once (latex2mathml).
 """
 from __future__ import annotations
@@ -143,9 +143,9 @@ class Check:
 @dataclass(frozen=True)
 class Answer:
     """A number the student types (an answer box on the page), right when it is within tol of the
-    quantity's value at the current run (or within rel × |value|): e.g. the K_d the course's
-    formula gives at the current K_p. label: the box's label, e.g. "K_d [V·s/rad]" (the quantity's
-    unit)."""
+    quantity's value at the current run (or within rel × |value|): e.g. the voltage K_p θ* the
+    linear design asks for at the step. label: the box's label, in the quantity's unit, e.g.
+    "v at the step [V]"."""
 
     quantity: str
     label: str
@@ -159,7 +159,8 @@ class Answer:
 
     @property
     def step(self) -> float:
-        """The box's increment: a tenth of the tolerance's decade (so the box keeps the digits that count)."""
+        """The box's increment, so that it keeps the digits that count: a tenth of the decade of
+        tol (with rel, which scales with the answer, 0.001)."""
         tol = self.tol if self.tol is not None else 0.01
         return 10.0 ** math.floor(math.log10(tol)) / 10
 
