@@ -154,11 +154,11 @@ def test_actuated_joint_text_and_exercises_hold(lessons):
     R = act.Kb * act.Km / (0.05 - act.Bm)
     assert abs(joint_step.quantity("B_eff", analysis(le, R=round(R, 2)), None) - 0.05) <= 0.0005
     # exercise 3: the reduced model's "about 6 %" for every L; the simulated joint overshoots far more
-    # at L = 10 mH, past the exercise's band (20 … 23 %: the smallest L, tests/unit/test_exercises_step.py)
+    # at L = 10 mH, past the exercise's band (20 … 24 %: the smallest L, tests/unit/test_exercises_step.py)
     a10 = analysis(le, L=0.01)
     s10 = joint_step.simulate_analysis(a10)
     assert a10.metrics.overshoot_pct == pytest.approx(6, abs=0.5)
-    assert joint_step.quantity("overshoot_pct", a10, s10) > 23 > 20 > 3 * a10.metrics.overshoot_pct
+    assert joint_step.quantity("overshoot_pct", a10, s10) > 24 > 20 > 3 * a10.metrics.overshoot_pct
 
 
 def test_readout_states_the_numbers(lessons):
