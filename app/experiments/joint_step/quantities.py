@@ -31,6 +31,14 @@ def _coupling_peak(a, s) -> float | None:
     return None if m is None else float(np.max(np.abs(m.parts.coupling)))
 
 
+def _step_voltage(a) -> float | None:
+    """K_p θ*: the voltage a loop with the derivative on the measurement (tacho, PID) asks for the
+    instant the step is applied, when θ̇ = 0 still — the largest of its linear response (None for
+    a derivative on the error, whose kick depends on the sampling and the filter)."""
+    lp = a.loop
+    return float(lp.Kp * a.exp.step) if lp.structure in ("tacho", "pid") else None
+
+
 def _ti_td(a) -> float | None:
     lp = a.loop
     return lp.Kp**2 / (lp.Ki * lp.Kd) if lp.Ki > 0 and lp.Kd > 0 and lp.Kp > 0 else None
@@ -85,6 +93,8 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
     Quantity("final_error", "final error θ* − θ of the simulated robot", "rad", "sim", _sim("final_error")),
     Quantity("abs_final_error", "|θ* − θ| at the end of the simulation", "rad", "sim", _sim("final_error", abs)),
     Quantity("peak_voltage", "largest armature voltage |v| of the simulation", "V", "sim", _sim("peak_voltage")),
+    Quantity("step_voltage_pred", "voltage K_p θ* the linear loop asks for at the step", "V", "linear",
+             lambda a, s: _step_voltage(a)),
     Quantity("eps_vel", "ε_vel of the course formula on the ramp θ̇₁ = rate (linear model)", "rad", "linear",
              lambda a, s: eps_vel(a)),
     Quantity("reduction_ratio", "(L/R)/(J_eff/B_m): the notes' test L/R ≪ J_m/B_m with the design inertia J_eff", "", "linear",
@@ -96,6 +106,8 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
              lambda a, s: (a.j_eff.worst - a.j_eff.min) / a.j_eff.mean),
     Quantity("coupling_peak", "peak of the coupling part Σ d_kj q̈_j (j ≠ k) along the motion", "N·m", "sim",
              _coupling_peak),
+    Quantity("prefilter_time", "T_i' = K_p/K_i, the time constant of the reference prefilter", "s", "linear",
+             lambda a, s: a.loop.Kp / a.loop.Ki if a.loop.Ki > 0 else None),
     Quantity("kp_over_ku", "K_p / K_u, K_u the ultimate gain of the sampled loop with L", "", "linear",
              lambda a, s: _kp_over_ku(a)),
     Quantity("zn_pid_deviation", "largest relative gap of (K_p, K_i, K_d) to the Ziegler–Nichols PID", "", "linear",
