@@ -114,8 +114,8 @@ def pd_lead_spec(p: PDLead) -> dict:
     if math.isfinite(p.pd.wcp):
         lead_c = float(np.interp(math.log(p.pd.wcp), np.log(p.pd.omega), p.lead_deg))
         text += f"<br>lead of D_PD at the PD's crossover: {fmt(lead_c)}°"
-    notes.append(_note(text, y=1.0, color=BLUE, x=0.0, xanchor="left"))
-    notes[-1]["yref"] = "y2 domain"
+    notes.append(_note(text, y=1.0, color=BLUE, x=1.0, xanchor="right"))     # the empty top right of |L|
+    notes[-1]["yref"] = "y domain"
     shapes.append({"type": "line", "xref": "x2 domain", "yref": "y2", "x0": 0, "x1": 1, "y0": -180, "y1": -180,
                    "line": {"color": "#495057", "width": 1, "dash": "dot"}})
     shapes.append({"type": "line", "xref": "x domain", "yref": "y", "x0": 0, "x1": 1, "y0": 0, "y1": 0,

@@ -62,3 +62,17 @@ def test_the_ramp_under_three_laws_on_accuracy(open_page, lab, screenshot_dir):
     names = [t["name"] for t in plot["traces"]]
     assert sum(" at the end (formula " in n for n in names) == 3, names
     page.screenshot(path=str(screenshot_dir / "accuracy-ramp-laws.png"))
+
+
+def test_the_pd_in_frequency_on_pd_tacho(open_page, lab, screenshot_dir):
+    """pd-tacho's "PD in frequency" tab: the loop with K_p alone and with the PD, both margins."""
+    lesson = load_lessons()["pd-tacho"]
+    page = open_page("/")
+    run = wait_ready(page)
+    run = pick(page, run, lesson.label)
+    page.get_by_role("tab", name="PD in frequency").click()
+    title = "PD in frequency"
+    page.wait_for_function(f"() => ({NOTES_JS})({title!r}) !== null", timeout=20000)
+    notes = page.evaluate(NOTES_JS, title)
+    assert any(n.startswith("phase margin: K_p alone 26.3°") for n in notes), notes
+    page.screenshot(path=str(screenshot_dir / "pd-tacho-pd-lead.png"))
