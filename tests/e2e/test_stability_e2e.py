@@ -49,15 +49,21 @@ def test_kp_past_the_limit_on_the_geared_joint(open_page, lab, screenshot_dir):
     page.screenshot(path=str(screenshot_dir / "geared-joint-locus-kp-100.png"))
 
 
-def test_the_ramp_under_three_laws_on_accuracy(open_page, lab, screenshot_dir):
-    """accuracy's "Ramp · three laws" tab: three simulated errors, each with its formula."""
-    lesson = load_lessons()["accuracy"]
+def open_tab(open_page, lesson_id: str, tab: str, title: str):
+    """The lesson picked in a new page, its tab `tab` clicked and the chart titled `title…` drawn:
+    (page, the chart's annotation texts)."""
     page = open_page("/")
     run = wait_ready(page)
-    run = pick(page, run, lesson.label)
-    page.get_by_role("tab", name="Ramp · three laws").click()
-    title = "Ramp θ* = θ̇₁ t"
+    pick(page, run, load_lessons()[lesson_id].label)
+    page.get_by_role("tab", name=tab).click()
     page.wait_for_function(f"() => ({NOTES_JS})({title!r}) !== null", timeout=20000)
+    return page, page.evaluate(NOTES_JS, title)
+
+
+def test_the_ramp_under_three_laws_on_accuracy(open_page, lab, screenshot_dir):
+    """accuracy's "Ramp · three laws" tab: three simulated errors, each with its formula."""
+    title = "Ramp θ* = θ̇₁ t"
+    page, _ = open_tab(open_page, "accuracy", "Ramp · three laws", title)
     plot = next(p for p in B.plots(page) if p["title"].startswith(title))
     names = [t["name"] for t in plot["traces"]]
     assert sum(" at the end (formula " in n for n in names) == 3, names
@@ -66,13 +72,6 @@ def test_the_ramp_under_three_laws_on_accuracy(open_page, lab, screenshot_dir):
 
 def test_the_pd_in_frequency_on_pd_tacho(open_page, lab, screenshot_dir):
     """pd-tacho's "PD in frequency" tab: the loop with K_p alone and with the PD, both margins."""
-    lesson = load_lessons()["pd-tacho"]
-    page = open_page("/")
-    run = wait_ready(page)
-    run = pick(page, run, lesson.label)
-    page.get_by_role("tab", name="PD in frequency").click()
-    title = "PD in frequency"
-    page.wait_for_function(f"() => ({NOTES_JS})({title!r}) !== null", timeout=20000)
-    notes = page.evaluate(NOTES_JS, title)
+    page, notes = open_tab(open_page, "pd-tacho", "PD in frequency", "PD in frequency")
     assert any(n.startswith("phase margin: K_p alone 26.3°") for n in notes), notes
     page.screenshot(path=str(screenshot_dir / "pd-tacho-pd-lead.png"))

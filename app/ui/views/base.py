@@ -68,6 +68,36 @@ class View:
         """Remove the elements from the page (lesson change)."""
 
 
+class PanelView(View):
+    """A folder of the controls with one Markdown text, redrawn from each result: subclasses give
+    the folder's `heading` and `text(a, s)` (s None: the simulation is not ready; a panel of the
+    linear model alone ignores s). The text is sent only when it changed."""
+
+    heading = ""
+
+    def __init__(self, ctx: ViewContext):
+        with ctx.controls():
+            self.folder = ctx.client.gui.add_folder(self.heading)
+            with self.folder:
+                self.md = ctx.client.gui.add_markdown("…")
+
+    def text(self, a: Analysis, s: Simulation | None) -> str:
+        raise NotImplementedError
+
+    def _set(self, text: str) -> None:
+        if self.md.content != text:
+            self.md.content = text
+
+    def linear(self, a: Analysis) -> None:
+        self._set(self.text(a, None))
+
+    def simulated(self, a: Analysis, s: Simulation) -> None:
+        self._set(self.text(a, s))
+
+    def remove(self) -> None:
+        self.folder.remove()
+
+
 CURSOR_NAME = "armlab-time-cursor"
 CURSOR_LINE = {"color": "rgba(232, 89, 12, 0.85)", "width": 1.5}
 

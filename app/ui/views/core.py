@@ -9,7 +9,7 @@ from app import figures
 from app.ui import scene, timeline
 from app.experiments.joint_step import Analysis, Simulation, plots
 from app.experiments.registry import get as experiment_type
-from app.ui.views.base import PlotView, View, ViewContext
+from app.ui.views.base import PanelView, PlotView, View, ViewContext
 
 
 class StepResponseView(PlotView):
@@ -107,27 +107,13 @@ class ArmView(View):
         self.controls.remove()
 
 
-class ReadoutView(View):
+class ReadoutView(PanelView):
     """ζ, ω_n, overshoot, settling time and ε_pos: predicted (linear model) vs simulated."""
 
-    def __init__(self, ctx: ViewContext):
-        with ctx.controls():
-            self.folder = ctx.client.gui.add_folder("Readout: predicted vs simulated")
-            with self.folder:
-                self.md = ctx.client.gui.add_markdown("…")
+    heading = "Readout: predicted vs simulated"
 
-    def _set(self, text: str) -> None:
-        if self.md.content != text:
-            self.md.content = text
-
-    def linear(self, a: Analysis) -> None:
-        self._set(figures.readout(plots.readout(a)))
-
-    def simulated(self, a: Analysis, s: Simulation) -> None:
-        self._set(figures.readout(plots.readout(a, s)))
-
-    def remove(self) -> None:
-        self.folder.remove()
+    def text(self, a: Analysis, s: Simulation | None) -> str:
+        return figures.readout(plots.readout(a, s))
 
 
 class ExerciseView(View):

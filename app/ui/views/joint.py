@@ -7,7 +7,7 @@ from typing import Callable
 
 from app import figures
 from app.experiments.joint_step import Analysis, Simulation, plots
-from app.ui.views.base import PlotView, View, ViewContext
+from app.ui.views.base import PanelView, PlotView, View, ViewContext
 
 
 class _LinearPlot(PlotView):
@@ -61,22 +61,13 @@ class DisturbancePartsView(_MotionPlot):
     build = staticmethod(lambda a, s: figures.disturbance_parts_spec(plots.joint_motion(a, s)))
 
 
-class MotorReadoutView(View):
+class MotorReadoutView(PanelView):
     """B_eff, the time constants, the poles and whether the reduced motor model holds."""
 
-    def __init__(self, ctx: ViewContext):
-        with ctx.controls():
-            self.folder = ctx.client.gui.add_folder("Motor model: does the reduction hold?")
-            with self.folder:
-                self.md = ctx.client.gui.add_markdown("…")
+    heading = "Motor model: does the reduction hold?"
 
-    def linear(self, a: Analysis) -> None:
-        text = figures.motor_readout(plots.motor_readout(a))
-        if self.md.content != text:
-            self.md.content = text
-
-    def remove(self) -> None:
-        self.folder.remove()
+    def text(self, a: Analysis, s: Simulation | None) -> str:
+        return figures.motor_readout(plots.motor_readout(a))
 
 
 VIEWS: dict[str, Callable[[ViewContext], View]] = {

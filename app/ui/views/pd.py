@@ -24,7 +24,7 @@ from app.page import variants
 from app.experiments import joint_step
 from app.experiments.joint_step import Analysis, Simulation, plots, values_of
 from app.experiments.joint_step.loops import ERROR_STRUCTURES, counterpart_controller
-from app.ui.views.base import PlotView, View, ViewContext
+from app.ui.views.base import PanelView, PlotView, View, ViewContext
 
 
 # --- extra simulations ---------------------------------------------------------------------
@@ -92,20 +92,11 @@ class FilterView(PlotView):
 
 
 # --- Routh readout -------------------------------------------------------------------------
-class RouthView(View):
-    def __init__(self, ctx: ViewContext):
-        with ctx.controls():
-            self.folder = ctx.client.gui.add_folder("Routh conditions: without and with L")
-            with self.folder:
-                self.md = ctx.client.gui.add_markdown("…")
+class RouthView(PanelView):
+    heading = "Routh conditions: without and with L"
 
-    def linear(self, a: Analysis) -> None:
-        text = figures.stability_panel(plots.stability(a))
-        if self.md.content != text:
-            self.md.content = text
-
-    def remove(self) -> None:
-        self.folder.remove()
+    def text(self, a: Analysis, s: Simulation | None) -> str:
+        return figures.stability_panel(plots.stability(a))
 
 
 # --- actions: buttons that set sliders -----------------------------------------------------

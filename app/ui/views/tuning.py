@@ -9,33 +9,17 @@ from typing import Callable
 
 from app import figures
 from app.experiments.joint_step import Analysis, Simulation, tuning
-from app.ui.views.base import View, ViewContext
+from app.ui.views.base import PanelView, View, ViewContext
 
 
-class ZieglerNicholsView(View):
-    def __init__(self, ctx: ViewContext):
-        with ctx.controls():
-            self.folder = ctx.client.gui.add_folder("Ziegler–Nichols: the ultimate-gain experiment")
-            with self.folder:
-                self.md = ctx.client.gui.add_markdown("…")
+class ZieglerNicholsView(PanelView):
+    heading = "Ziegler–Nichols: the ultimate-gain experiment"
 
-    def _show(self, a: Analysis, s: Simulation | None) -> None:
+    def text(self, a: Analysis, s: Simulation | None) -> str:
         lp = a.loop
-        panel = figures.ZieglerNicholsPanel(lp.Kp, lp.Ki, lp.Kd, None if s is None else s.metrics.get("verdict_text"),
-                                            None if s is None else tuning.measured_period(s))
-        text = figures.ziegler_nichols_markdown(panel)
-        if self.md.content != text:
-            self.md.content = text
-
-    def linear(self, a: Analysis) -> None:
-        self._show(a, None)
-
-    def simulated(self, a: Analysis, s: Simulation) -> None:
-        self._show(a, s)
-
-    def remove(self) -> None:
-        self.folder.remove()
-
+        return figures.ziegler_nichols_markdown(figures.ZieglerNicholsPanel(
+            lp.Kp, lp.Ki, lp.Kd, None if s is None else s.metrics.get("verdict_text"),
+            None if s is None else tuning.measured_period(s)))
 
 VIEWS: dict[str, Callable[[ViewContext], View]] = {"ziegler_nichols": ZieglerNicholsView}
 PLOTS: tuple[str, ...] = ()
