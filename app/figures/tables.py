@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 
-from app.analysis import linear
 from app.analysis import ziegler_nichols as zn
 from app.analysis.joint_loop import REDUCTION_LIMIT
 from app.analysis.routh import RouthResult

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from typing import Callable
-import math
 
 import numpy as np
 import pinocchio as pin

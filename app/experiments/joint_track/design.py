@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from app.experiments.joint_step.design import critical_kd, default_gains
-from app.experiments.joint_track.spec import CONTROLLERS, MODES, MOTIONS, PARAMS, PER_JOINT, JointTrack
+from app.experiments.joint_track.spec import CONTROLLERS, MODES, MOTIONS, PARAMS, JointTrack
 from app.params import ParamError
 from app.physics.robot import Robot
 
