@@ -108,3 +108,23 @@ def test_the_lessons_claims_about_the_rule():
     # "less integral action … a smaller overshoot": at K_i = 500 the settling takes longer than with ZN
     _, s3 = run(Kp=30, Ki=500, Kd=0.1)
     assert s3.metrics["overshoot_pct"] < s.metrics["overshoot_pct"] and s3.metrics["settling_time"] > s.metrics["settling_time"]
+
+
+@pytest.mark.parametrize("a_factor, pi_lag, margin", [(2.0, 26.57, 36.87), (4.0, 14.04, 61.93)])
+def test_the_symmetric_optimum_against_the_pi_rule(a_factor, pi_lag, margin):
+    """pid's text: the optimum's corner 1/T_i' is a factor a below ω_c, where the PI's own phase
+    −atan(1/(ω T_i')) is −atan(1/a); the margin atan((a² − 1)/(2a)), read on the page's loop."""
+    import dataclasses
+
+    from app.analysis import linear
+    from app.experiments.joint_step.designs import symmetric_optimum_of
+    le = load_lessons()["pid"]
+    a = joint_step.analyse(joint_step.from_lesson(le, {**le.initial_values(), "Kd": 0}))
+    so = symmetric_optimum_of(a, a_factor).parallel
+    loop = dataclasses.replace(a.loop, Kp=so.Kp, Ki=so.Ki, Kd=0.0)
+    b = linear.bode_data(loop)
+    Ti = so.Kp / so.Ki
+    assert 1 / Ti == pytest.approx(b.wcp / a_factor, rel=0.02)
+    assert math.degrees(math.atan(1 / (b.wcp * Ti))) == pytest.approx(pi_lag, abs=0.3)
+    assert b.pm == pytest.approx(margin, abs=0.3)
+    assert math.degrees(math.atan((a_factor**2 - 1) / (2 * a_factor))) == pytest.approx(margin, abs=0.01)
