@@ -29,6 +29,7 @@ from app.page import variants
 from app.experiments.registry import get as experiment_type
 from app import figures
 from app.ui import scene
+from app.ui.timeline import SETTLE_S
 from app.ui.views import PLOTS, VIEWS, PlotView, View, ViewContext
 
 log = logging.getLogger("armlab.ui")
@@ -127,6 +128,7 @@ class Session:
         self.run = 0                                  # computations completed and sent
         self.shown_values: dict[str, float] = {}     # the values of the run on screen
         self._sim_seconds = 0.0                       # recent simulation time (moving average)
+        self._drawn_at = -1e9                         # monotonic time of the views' last redraw
         self.stats: deque[dict[str, float]] = deque(maxlen=1000)   # per run: seconds per phase
         self.errors = 0
         self.inbox = Inbox()
@@ -264,6 +266,7 @@ class Session:
             for view in self._views:
                 view.linear(a)
             self._show_j_eff(a)
+            self._drawn_at = time.monotonic()
             t1 = time.perf_counter()
             if self.inbox.pending():
                 return False
@@ -280,6 +283,7 @@ class Session:
         with batch.drawing():
             for view in self._views:
                 view.simulated(a, s)
+        self._drawn_at = time.monotonic()
         self.run += 1
         self.shown_values = dict(values)
         if self.inbox.pending():      # newer values came while these were drawn: not up to date yet
@@ -451,6 +455,11 @@ class Session:
         for view in self._views:          # … and its last GUI updates have reached the page
             if hasattr(view, "replay"):
                 view.replay.settle()
+        left = SETTLE_S - (time.monotonic() - self._drawn_at)   # so have the views' own (timeline.SETTLE_S)
+        if left > 0:
+            with contextlib.suppress(Exception):
+                self.client.flush()
+            time.sleep(left)
         for view in self._views:
             with contextlib.suppress(Exception):
                 view.remove()

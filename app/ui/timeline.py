@@ -41,7 +41,7 @@ CURSOR_PERIOD_S = 0.3      # while playing: ≤ 3.3 cursor updates a second per 
 SCRUB_PERIOD_S = 0.1       # while the time slider is dragged: ≤ 10 a second, the last one sent
 # viser's page applies the GUI updates of a message batch after the batch's removals: an update
 # that reaches the page with its element's removal is an error there. Before a lesson's elements
-# go, the session waits until the replay's last GUI update is this old.
+# go, the session waits until the replay's last GUI update, and the views' last redraw, are this old.
 SETTLE_S = 0.25
 SPEEDS = {"×0.1": 0.1, "×0.25": 0.25, "×0.5": 0.5, "×1": 1.0}
 TIME_LABEL = "Time [s]"
