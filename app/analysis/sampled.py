@@ -16,7 +16,7 @@ import math
 import numpy as np
 import scipy.linalg
 
-from app.analysis.joint_loop import JointLoop
+from app.analysis.joint_loop import JointLoop, stable_intervals as continuous_intervals
 
 GRID = 80           # gains of the scan for the stability limits (log-spaced), then bisection
 REL_TOL = 1e-3      # of a limit, relative
@@ -77,6 +77,12 @@ def closed_loop_matrix(loop: JointLoop, T: float) -> np.ndarray:
         A[idx["e_prev"], 0] = -1.0
         A[idx["d_prev"], :] = d_row
     return A
+
+
+def continuous_limits(loop: JointLoop, gain: str = "Kp") -> tuple[float, ...]:
+    """The finite, positive ends of the continuous model's stable ranges of `gain`: where the scan
+    of the sampled loop looks (its limits lie near them)."""
+    return tuple(k for iv in continuous_intervals(loop, gain) for k in iv if 0 < k < math.inf)
 
 
 def _grid(loop: JointLoop, gain: str, around: tuple[float, ...]) -> np.ndarray:

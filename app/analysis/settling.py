@@ -55,7 +55,7 @@ def verdict(y: np.ndarray, saturated: np.ndarray | None, band: float, diverged: 
     its limit at each sample (None: never), `diverged` the simulator's reason when it stopped the
     run (None: it ran to the end)."""
     y = np.asarray(y, dtype=float)
-    if diverged is not None and "diverged" in diverged or not np.all(np.isfinite(y)):
+    if (diverged is not None and "diverged" in diverged) or not np.all(np.isfinite(y)):
         return Verdict("diverged", f"unstable: {diverged}" if diverged else TEXT["diverged"])
     n = y.size
     v = _classify(y, saturated, band) if n >= 2 * MIN_TAIL else Verdict("not_settled", TEXT["not_settled"])

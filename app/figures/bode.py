@@ -14,6 +14,10 @@ from app.figures.common import BLUE, GREEN, GREY, ORANGE, RED, _axis, _note, _sp
 from app.figures.data import PDLead, PIDForms
 
 
+def _phase_at(b: linear.BodeData, w: float) -> float:
+    return float(np.interp(math.log(w), np.log(b.omega), b.phase_deg))
+
+
 def bode_spec(b: linear.BodeData | None, stable: bool) -> dict:
     """|L(jω)| [dB] and arg L(jω) [deg] of the open loop L = C_y P (broken at the plant
     input), with the gain and phase margins marked where they are read; b None: no loop.
@@ -38,7 +42,7 @@ def bode_spec(b: linear.BodeData | None, stable: bool) -> dict:
     ]
     notes = []
     if math.isfinite(b.wcp):
-        ph_c = float(np.interp(math.log(b.wcp), np.log(b.omega), b.phase_deg))
+        ph_c = _phase_at(b, b.wcp)
         shapes += [{"type": "line", "xref": ax, "yref": f"{ya} domain", "x0": b.wcp, "x1": b.wcp, "y0": 0,
                     "y1": 1, "line": {"color": GREEN, "width": 1.2, "dash": "dash"}}
                    for ax, ya in (("x", "y"), ("x2", "y2"))]
@@ -81,10 +85,6 @@ def bode_spec(b: linear.BodeData | None, stable: bool) -> dict:
 
 def bode(b: linear.BodeData | None, stable: bool):
     return figure(bode_spec(b, stable))
-
-
-def _phase_at(b: linear.BodeData, w: float) -> float:
-    return float(np.interp(math.log(w), np.log(b.omega), b.phase_deg))
 
 
 def pd_lead_spec(p: PDLead) -> dict:

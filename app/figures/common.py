@@ -140,15 +140,14 @@ def _complex(p: complex) -> str:
     return f"{fmt(p.real)} {'+' if p.imag > 0 else '−'} {fmt(abs(p.imag))}j"
 
 
-def placeholder_spec(title: str) -> dict:
-    return _spec([], {"title": title, "xaxis": _axis(""), "yaxis": _axis(""),
-                        "annotations": [_note("computing…", y=0.5, x=0.5, xanchor="center", color=GREY)]})
-
-
 def message_spec(title: str, text: str) -> dict:
     """An empty chart that says why it is empty."""
     return _spec([], {"title": title, "xaxis": _axis(""), "yaxis": _axis(""),
                         "annotations": [_note(text, y=0.5, x=0.5, xanchor="center", color=GREY)]})
+
+
+def placeholder_spec(title: str) -> dict:
+    return message_spec(title, "computing…")
 
 
 def placeholder(title: str) -> go.Figure:

@@ -76,8 +76,7 @@ def model_stability(a: Analysis, model: str, gain: str = "Kp") -> figures.ModelS
     act = a.actuator
     if model == "sampled":
         loop = dataclasses.replace(a.loop, model="full")
-        cont = linear.stable_intervals(loop, gain)
-        around = tuple(k for iv in cont for k in iv if 0 < k < float("inf"))
+        around = sampled.continuous_limits(loop, gain)
         T = a.exp.period
         return figures.ModelStability("sampled", act.L, None, None, gain, getattr(loop, gain),
                                       sampled.stable_intervals(loop, T, gain, around), (),

@@ -88,10 +88,11 @@ def rest_state(exp: JointStep, loops: list[linear.JointLoop], q_ref: np.ndarray,
         v = R * r * load(q_ref) / Km
         return q_ref.copy(), v / R, v
     estimate = None
-    plain_observer = exp.controller == "observer" and not knows_load(exp)
-    if exp.controller == "observer" and knows_load(exp) and exp.d_ext:
+    observer = exp.controller == "observer"
+    informed = observer and knows_load(exp)        # an observer whose model carries the load
+    if informed and exp.d_ext:
         return None                  # a load the observer does not know: let the arm settle
-    if plain_observer:
+    if observer and not informed:
         if ctrl is None:
             ctrl = make_joint_controller(exp, loops)
         n_x = ctrl.Ad.shape[-1]
@@ -113,9 +114,9 @@ def rest_state(exp: JointStep, loops: list[linear.JointLoop], q_ref: np.ndarray,
         q_new = target - load(q) / stiffness
         if np.max(np.abs(q_new - q)) < 1e-13:
             v = gain * (target - q_new) / r
-            if exp.controller == "observer" and not plain_observer:
+            if informed:
                 return q_new, v / R, rest_estimate(exp, q_new, v / R)
-            if plain_observer:
+            if observer:
                 y = q_new / r
                 estimate = np.einsum("jik,jk->ji", M, ctrl.Bd * v[:, None] + ctrl.L * y[:, None])
                 return q_new, v / R, estimate

@@ -7,7 +7,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from app.analysis import linear, sampled, settling
+from app.analysis import sampled, settling
 from app.analysis import ziegler_nichols as zn
 from app.experiments.joint_step.analysis import Analysis, Simulation
 
@@ -17,8 +17,7 @@ def ultimate_of(a: Analysis) -> tuple[float, float] | None:
     which the sampled loop with L oscillates steadily, and that oscillation's period; None if the
     scan finds no limit."""
     loop = dataclasses.replace(a.loop, Ki=0.0, Kd=0.0, tau=0.0, model="full")
-    around = tuple(k for iv in linear.stable_intervals(loop, "Kp") for k in iv if 0 < k < math.inf)
-    u = sampled.ultimate(loop, a.exp.period, "Kp", around)
+    u = sampled.ultimate(loop, a.exp.period, "Kp", sampled.continuous_limits(loop, "Kp"))
     return None if u is None else (u[0], 2 * math.pi / u[1])
 
 
