@@ -43,7 +43,7 @@ def plan(lessons: dict, lesson_id: str | None, all_lessons: bool, sets: list[str
     return out
 
 
-def _session_of(lab, before: set, timeout: float = 10.0):
+def session_of(lab, before: set, timeout: float = 10.0):
     """The session that connected after `before` was taken (one page is open at a time)."""
     t_end = time.monotonic() + timeout
     while time.monotonic() < t_end:
@@ -107,7 +107,7 @@ def _shoot_one(lab, browser, lesson_id: str, values: dict[str, float], path: Pat
     try:
         page.goto(lab.url)
         run = B.wait_ready(page)
-        session = _session_of(lab, before)
+        session = session_of(lab, before)
         if session.lesson is None or session.lesson.id != lesson_id:
             raise RuntimeError(f"the page opened lesson {getattr(session.lesson, 'id', None)!r}, not {lesson_id!r}")
         for name, value in values.items():

@@ -3,9 +3,8 @@ once against the run on screen (accuracy, exercise 3: the voltage K_p θ* the li
 with v_max set so that the simulated settling condition holds)."""
 from __future__ import annotations
 
-import time
-
 from app.headless import browser as B
+from app.headless.shoot import session_of
 from app.lessons import load_lessons
 
 from .conftest import wait_ready
@@ -13,22 +12,12 @@ from .conftest import wait_ready
 LESSON = load_lessons()["accuracy"]
 
 
-def _session(lab, before, timeout=10.0):
-    t_end = time.monotonic() + timeout
-    while time.monotonic() < t_end:
-        new = [s for cid, s in list(lab.sessions.items()) if cid not in before]
-        if new:
-            return new[-1]
-        time.sleep(0.02)
-    raise AssertionError("no session appeared for the page")
-
-
 def test_typed_answer_is_checked_in_the_page(open_page, lab, screenshot_dir):
     lab.default_lesson = LESSON.id
     before = set(lab.sessions)
     page = open_page()
     run = wait_ready(page)
-    session = _session(lab, before)
+    session = session_of(lab, before)
     for name, value in (("Kp", 40.0), ("Kd", 0.256), ("step", 60.0), ("v_max", 170.0)):
         session.slider(name).value = value              # as a drag: the slider's own callback runs
         run = wait_ready(page, run=run + 1)

@@ -54,7 +54,9 @@ def open_tab(open_page, lesson_id: str, tab: str, title: str):
     (page, the chart's annotation texts)."""
     page = open_page("/")
     run = wait_ready(page)
-    pick(page, run, load_lessons()[lesson_id].label)
+    label = load_lessons()[lesson_id].label
+    if page.get_by_role("combobox", name="Lesson").input_value() != label:    # another test may have made it the default
+        pick(page, run, label)
     page.get_by_role("tab", name=tab).click()
     page.wait_for_function(f"() => ({NOTES_JS})({title!r}) !== null", timeout=20000)
     return page, page.evaluate(NOTES_JS, title)
