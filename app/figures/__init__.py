@@ -8,6 +8,8 @@ app.experiments.joint_step.plots, turn its analysis into these data).
     time_response  step response, the two PD structures, overlays of runs (anti-windup,
                    state-space designs), the ramp's tracking error, the motor's speed step
     voltage        the armature voltage against ±v_max, saturated intervals shaded
+    friction       a joint with dry friction: ε against the dead band, v against the break-away
+                   voltages, the spells it sticks
     motion         a joint along a motion: J_eff(q(t)), the parts of d_k
     locus          root loci               pole_map  poles and zeros; the designs' poles
     bode           Bode diagrams: the open loop with its margins, the motor, the PID's forms
@@ -20,10 +22,11 @@ app.experiments.joint_step.plots, turn its analysis into these data).
 from app.figures.bode import pd_lead_spec, bode, bode_spec, motor_bode_spec, pid_forms_spec
 from app.figures.common import (BLUE, FONT, GREEN, GREY, MAX_POINTS, ORANGE, RED, figure, fmt, message_spec, placeholder,
                                 placeholder_spec, reference_trace, to_json)
-from app.figures.data import (DesignPoles, PDLead, ErrorVsGain, Frame, JointMotion, LocusPlot, LoopModels, ModelStability,
+from app.figures.data import (DesignPoles, PDLead, ErrorVsGain, Frame, FrictionPlot, JointMotion, LocusPlot, LoopModels, ModelStability,
                               MotorReadout, PIDForms, Readout, Run, StepPlot, StructureCompare, StructureCurve,
                               SymmetricOptimum, ZieglerNicholsPanel)
 from app.figures.diagram import Structure, block_diagram_spec
+from app.figures.friction import friction_spec
 from app.figures.locus import root_locus, root_locus_spec
 from app.figures.motion import disturbance_parts_spec, j_eff_motion_spec
 from app.figures.motor_diagram import motor_diagram_spec
@@ -51,5 +54,5 @@ __all__ = [
     "ziegler_nichols_markdown", "antiwindup_spec", "observer_factors_spec", "motor_speed_step_spec",
     "state_space_spec", "step_response", "step_response_spec", "structure_compare_spec", "tracking_error_spec",
     "tracking_errors_spec",
-    "saturated_intervals", "voltage_spec",
+    "saturated_intervals", "voltage_spec", "FrictionPlot", "friction_spec",
 ]

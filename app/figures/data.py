@@ -282,3 +282,25 @@ class PDLead:
     Kp: float
     Kd: float
     tau: float
+
+
+@dataclass(frozen=True, eq=False)
+class FrictionPlot:
+    """A run of a joint with dry friction: t [s], the error ε = θ* − θ [motor rad], the voltage v
+    [V], whether static friction held the joint (bool per sample); the dead band (ε_lo, ε_hi) of
+    the proportional action (None: no K_p), the break-away voltages at rest (static friction) and
+    the voltages a slow slide needs (Coulomb), both (v_lo, v_hi); the step [rad], K_p, K_i, the
+    run's verdict in words and the hunting period [s] (None: not hunting)."""
+
+    t: np.ndarray | None
+    error: np.ndarray | None
+    v: np.ndarray | None
+    stuck: np.ndarray | None
+    band: tuple[float, float] | None
+    v_static: tuple[float, float]
+    v_coulomb: tuple[float, float]
+    step: float
+    Kp: float
+    Ki: float
+    verdict: str | None = None
+    period: float | None = None

@@ -19,8 +19,9 @@ back-emf damping K_b K_m/(r² (R + L/h))) are taken implicitly (backward Euler),
 rigid-body dynamics explicitly, then q is advanced with the new velocity (symplectic Euler).
 The implicit part reduces to one articulated-body solve with the extra diagonal h·B_imp added to
 pinocchio's armature, so a stiff motor (L/R far below h, or large reflected damping) costs no
-more than a soft one and cannot blow the step up. Coulomb friction is regularised below a
-speed v_s chosen from h so that its explicit treatment is stable too.
+more than a soft one and cannot blow the step up. Dry friction (Coulomb while a joint slides,
+static while it sticks) is taken implicitly too, as a small box-constrained problem on the
+step's velocities (app.physics.friction): a joint held at rest stays exactly at rest.
 """
 from __future__ import annotations
 
@@ -30,6 +31,7 @@ from typing import Callable
 import numpy as np
 import pinocchio as pin
 
+from app.physics.friction import DryFriction
 from app.physics.law import ControlLaw, ControlSample
 from app.references import Reference
 
@@ -62,6 +64,7 @@ class SimResult:
     tau: np.ndarray
     u: np.ndarray
     saturated: np.ndarray
+    stuck: np.ndarray | None = None   # [k, j]: joint j held at rest by static friction after step k
     stable: bool = True
     t_unstable: float | None = None
     reason: str = ""
@@ -81,7 +84,8 @@ class SimResult:
 
     def since(self, k0: int, t0: float) -> "SimResult":
         """The part of the run from step k0 on, with time counted from t0."""
-        arrays = {f: getattr(self, f)[k0:] for f in ("q", "qd", "q_ref", "v", "i", "tau_m", "tau", "u", "saturated")}
+        names = ("q", "qd", "q_ref", "v", "i", "tau_m", "tau", "u", "saturated", "stuck")
+        arrays = {f: getattr(self, f)[k0:] for f in names if getattr(self, f) is not None}
         t_bad = None if self.t_unstable is None else self.t_unstable - t0
         return replace(self, t=self.t[k0:] - t0, t_unstable=t_bad, **arrays)
 
@@ -100,6 +104,7 @@ class Simulator:
     v_max: np.ndarray | None = None
     tau_max: np.ndarray | None = None
     coulomb: float = 1.0  # scale of the robot file's Coulomb friction (0 turns it off)
+    stiction: float | np.ndarray = 1.0  # static friction T_s over the Coulomb friction (>= 1; per joint)
     _model: pin.Model = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -107,6 +112,8 @@ class Simulator:
             raise ValueError(f"unknown drive mode {self.mode!r}; allowed: {', '.join(MODES)}")
         if not self.dt > 0:
             raise ValueError(f"time step must be > 0, got {self.dt!r}")
+        if not np.all(np.asarray(self.stiction) >= 1):
+            raise ValueError(f"stiction (static over Coulomb friction) must be >= 1, got {self.stiction!r}")
         acts = self.robot.actuators
         h = self.dt
         self.r = np.array([a.r for a in acts])
@@ -125,8 +132,6 @@ class Simulator:
             b_imp = b_link
         self._b_imp = b_imp
         arm_h = armature + h * b_imp
-        # Coulomb regularisation: explicit stability needs h·(T_c / v_s) / armature ≤ 1/2.
-        self._vs = np.maximum(1e-4, 2.0 * h * np.maximum(cp, cn) / arm_h)
         self._model = self.robot.model.copy()
         self._model.armature = arm_h
         v_lim = np.array([a.v_max for a in acts]) if self.v_max is None else np.broadcast_to(self.v_max, self.r.shape).astype(float)
@@ -185,10 +190,9 @@ class Simulator:
         W = np.hstack([Z, -np.diag(b_imp), np.diag(c_i), np.diag(c_u)])
         M = np.block([[I, h * I, Z, Z], [Z, I, Z, Z], [Z, -np.diag(c_q), np.diag(e_i), np.diag(g_el)]])
         P = np.vstack([h * h * I, h * I, -h * np.diag(c_q)])
-        coulomb = bool(np.any(self._tc_pos) or np.any(self._tc_neg))
-        # regularised Coulomb friction: slope k_f below v_s, then T_c+ (q̇ > 0) or −T_c− (q̇ < 0)
-        tc_neg, tc_pos = -self._tc_neg, self._tc_pos
-        k_f = np.maximum(self._tc_pos, self._tc_neg) / self._vs
+        friction = DryFriction(self._tc_pos, self._tc_neg, self.stiction * self._tc_pos,
+                               self.stiction * self._tc_neg, h)
+        dry = friction.any
         neg_lim = -lim
         blow2 = blowup**2
 
@@ -208,6 +212,10 @@ class Simulator:
         n_ctrl = n_steps // m + 1
         x_log = np.zeros((N, 3 * n))
         x_log[0] = x
+        stuck_log = np.zeros((N, n), bool)
+        if dry:
+            friction.start(qd)
+            stuck_log[0] = friction.stuck
         demand_log = np.zeros((n_ctrl, n))
         # the reference and the measurement noise at every control sample, computed at once
         t_ctrl = np.arange(n_ctrl) * (m * h)
@@ -262,13 +270,17 @@ class Simulator:
                 break
             # --- one step of the plant over [t, t + h) -------------------------------------
             tau_rhs = W.dot(z)
-            if coulomb:
-                tau_rhs -= minimum(maximum(qd * k_f, tc_neg), tc_pos)
             if disturbance is not None:
                 tau_rhs -= disturbance(k * h, q, qd, q_ref)
-            acc[:] = aba(model, data, q, qd, tau_rhs)
             nxt = x_log[k + 1]
-            dot(MP, zq, out=nxt)
+            if dry:
+                acc[:] = friction.acceleration(model, data, q, qd, tau_rhs)
+                dot(MP, zq, out=nxt)
+                friction.pin_stuck(nxt[:n], nxt[n:2 * n], q)
+                stuck_log[k + 1] = friction.stuck
+            else:
+                acc[:] = aba(model, data, q, qd, tau_rhs)
+                dot(MP, zq, out=nxt)
             x[:] = nxt
         u_log = np.minimum(np.maximum(demand_log, neg_lim), lim)   # what was applied, as in the loop
         reason = "" if stable else "the motion diverged (the state [q, q̇, i] grew without bound)"
@@ -285,8 +297,8 @@ class Simulator:
         # the reference at every step (the controller holds its sample; the motion asked for does not)
         q_ref_log = ref_q[rows] if m == 1 else reference.sample_many(np.arange(end) * h)[0]
         res = SimResult(self.mode, r, np.arange(end) * h, q_all, qd_all, q_ref_log, v, i_all,
-                        tau_m, tau_m / r, u_steps, saturated=(u_log != demand_log)[rows], stable=stable,
-                        t_unstable=t_bad, reason=reason)
+                        tau_m, tau_m / r, u_steps, saturated=(u_log != demand_log)[rows],
+                        stuck=stuck_log[:end], stable=stable, t_unstable=t_bad, reason=reason)
         if stable and reference.duration <= res.t[-1] / 2:
             _check_growth(res)
         return res
@@ -299,7 +311,9 @@ def _check_growth(res: SimResult) -> None:
     - the error oscillates (its deviation about the mean changes sign at least three times) and
       the oscillation grows by 20 % (unstable), or stays above 90 % while large (5 % of the
       largest error): a limit cycle, as an unstable loop bounded by the drive's saturation shows.
-    A joint still creeping towards its target (e.g. saturated to the end) is none of these."""
+    A joint still creeping towards its target (e.g. saturated to the end) is none of these, nor is
+    a joint that static friction holds at some time of the last quarter: its stick–slip is bounded
+    by the friction (an integrator hunting), not an unstable loop."""
     e = res.error
     N = len(e)
     if N < 40:
@@ -316,6 +330,8 @@ def _check_growth(res: SimResult) -> None:
     grows = oscillates & (a4 > 1.2 * a3) & (a4 > tiny)
     cycles = oscillates & (a4 > 0.9 * a3) & (a4 > 0.05 * scale) & (scale > 0)
     bad = drifts | grows | cycles
+    if res.stuck is not None:
+        bad &= ~res.stuck[3 * N // 4:].any(axis=0)
     if np.any(bad):
         j = int(np.flatnonzero(bad)[0])
         above = np.flatnonzero(np.abs(c4[:, j]) > 0.9 * a3[j])

@@ -76,18 +76,18 @@ def test_computed_torque_exercise_1_gravity_alone_leaves_a_one_over_T_squared_pu
     """The premise (PD, with or without ξ₁, pushes the still shoulder ~2 mrad; full ξ₂ removes it),
     the 1/T² law of what gravity-only ξ₂ leaves, and the check at the T it predicts."""
     for c in ("pd", "feedforward"):
-        e = run("computed-torque", controller=c)[1].metrics["max_error"][1]
+        e = run("computed-torque", coulomb=0, controller=c)[1].metrics["max_error"][1]
         assert e == pytest.approx(2e-3, rel=0.25), (c, e)
-    e1 = run("computed-torque", gravity_only=1)[1].metrics["max_error"][1]
+    e1 = run("computed-torque", coulomb=0, gravity_only=1)[1].metrics["max_error"][1]
     for T in (1.5, 2.0):                                # the push scales like 1/T² (within 10 %)
-        e = run("computed-torque", gravity_only=1, T_move=T)[1].metrics["max_error"][1]
+        e = run("computed-torque", coulomb=0, gravity_only=1, T_move=T)[1].metrics["max_error"][1]
         assert e * T**2 == pytest.approx(e1, rel=0.1), T
     T = round(np.sqrt(e1 / 9e-5) / 0.05) * 0.05        # the prediction, on the slider's grid
     assert 1.5 <= T <= 1.6
-    assert run("computed-torque", gravity_only=1, T_move=T)[2][0].passed
+    assert run("computed-torque", coulomb=0, gravity_only=1, T_move=T)[2][0].passed
     for wrong in (1.0, 1.25, 2.0, 3.0, 0.5, round(T * T / 0.05) * 0.05):   # T² instead of T, the ends
-        assert not run("computed-torque", gravity_only=1, T_move=wrong)[2][0].passed, wrong
-    st = run("computed-torque", T_move=T)[2][0]           # full ξ₂: the error vanishes, the given is unmet
+        assert not run("computed-torque", coulomb=0, gravity_only=1, T_move=wrong)[2][0].passed, wrong
+    st = run("computed-torque", coulomb=0, T_move=T)[2][0]   # full ξ₂: the error vanishes, the given is unmet
     assert not st.passed and st.missing == ("gravity_only",) and st.value < 0.1 * 9e-5
 
 
@@ -106,17 +106,17 @@ def test_computed_torque_exercise_2_table_size_from_the_h_squared_law():
 def test_computed_torque_exercise_3_the_sag_grows_with_the_payload():
     """Under computed torque the shoulder's error is proportional to the payload the model lacks;
     the heaviest payload for 3 mrad follows from the error at 5 kg."""
-    e5 = run("computed-torque", payload=5.0)[1].metrics["max_error"][1]
+    e5 = run("computed-torque", coulomb=0, payload=5.0)[1].metrics["max_error"][1]
     for m in (2.0, 8.0):
-        assert run("computed-torque", payload=m)[1].metrics["max_error"][1] == pytest.approx(e5 * m / 5, rel=0.03)
+        assert run("computed-torque", coulomb=0, payload=m)[1].metrics["max_error"][1] == pytest.approx(e5 * m / 5, rel=0.03)
     m = np.floor(3e-3 / (e5 / 5) / 0.1) * 0.1           # the heaviest on the slider's 0.1 kg grid
     assert 7.0 <= m <= 7.5
-    assert run("computed-torque", payload=m)[2][2].passed
+    assert run("computed-torque", coulomb=0, payload=m)[2][2].passed
     for wrong in (0.0, 5.0, 6.5, m + 0.2, 10.0):
-        assert not run("computed-torque", payload=wrong)[2][2].passed, wrong
-    ff = run("computed-torque", payload=m, controller="feedforward")
+        assert not run("computed-torque", coulomb=0, payload=wrong)[2][2].passed, wrong
+    ff = run("computed-torque", coulomb=0, payload=m, controller="feedforward")
     assert not ff[2][2].passed and ff[1].metrics["max_error"][1] > 1.2 * 3e-3   # "it errs more"
-    assert ff[1].metrics["worst_max_error"] > run("computed-torque", payload=m)[1].metrics["worst_max_error"]
+    assert ff[1].metrics["worst_max_error"] > run("computed-torque", coulomb=0, payload=m)[1].metrics["worst_max_error"]
 
 
 def test_xi2_parts_sum_to_the_inverse_dynamics_and_split_as_the_course_writes():
@@ -171,3 +171,14 @@ def test_feedforward_lesson_says_where_the_drive_saturates():
     assert "about 1.1 s" in LESSONS["feedforward"].body
     assert run("feedforward", T_move=1.0)[1].metrics["saturated"]
     assert not run("feedforward", T_move=1.15)[1].metrics["saturated"]
+
+
+def test_computed_torque_friction_the_moving_elbow_pays_the_still_shoulder_sticks():
+    """The page's friction paragraph: with the robot file's dry friction the elbow's error is more
+    than ten times what it is without; the shoulder, which does not move, sticks (error exactly
+    zero) and is pushed by a few µrad once the friction is off; exercise 1 needs the friction off."""
+    on, off = run("computed-torque")[1], run("computed-torque", coulomb=0)[1]
+    assert on.metrics["max_error"][2] > 10 * off.metrics["max_error"][2]
+    assert on.metrics["max_error"][1] == 0.0
+    assert 1e-6 < off.metrics["max_error"][1] < 2e-5
+    assert run("computed-torque", gravity_only=1)[2][0].missing == ("coulomb",)

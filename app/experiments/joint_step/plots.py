@@ -9,6 +9,7 @@ import numpy as np
 from app import figures
 from app.analysis import coupling, linear, sampled
 from app.analysis.joint_loop import reduction_check
+from app.experiments.joint_step import friction
 from app.experiments.joint_step import loops as lp
 from app.experiments.joint_step.analysis import Analysis, Simulation
 from app.experiments.joint_step.design import prefilter_time
@@ -203,3 +204,18 @@ def pd_lead(a: Analysis) -> figures.PDLead | None:
     s = 1j * pd.omega
     D = loop.Kp + loop.Kd * s / (1 + loop.tau * s)
     return figures.PDLead(p_only, pd, np.degrees(np.angle(D)), loop.Kp, loop.Kd, loop.tau)
+
+
+def friction_plot(a: Analysis, s: Simulation | None) -> figures.FrictionPlot:
+    """The stepped joint's error, voltage and stuck spells against its friction's band and
+    voltages (the waiting chart, without a run, has the lines only)."""
+    lp = a.loop
+    common = dict(band=friction.dead_band(a), v_static=friction.breakaway_voltages(a) or (0.0, 0.0),
+                  v_coulomb=friction.sliding_voltages(a) or (0.0, 0.0), step=a.exp.step, Kp=lp.Kp, Ki=lp.Ki)
+    if s is None:
+        return figures.FrictionPlot(None, None, None, None, **common)
+    after = s.t >= 0
+    return figures.FrictionPlot(s.t[after], (s.theta_ref - s.theta)[after], s.v[after], friction.stuck(a, s)[after],
+                                verdict=s.metrics.get("verdict_text"),
+                                period=friction.hunting_period(a, s) if s.metrics.get("verdict") == "hunting" else None,
+                                **common)

@@ -11,7 +11,7 @@ from app.analysis import ziegler_nichols as zn
 from app.analysis.joint_loop import reduction_check
 from app.experiments.base import Quantity
 from app.experiments.joint_step.analysis import eps_vel
-from app.experiments.joint_step import tuning
+from app.experiments.joint_step import friction, tuning
 from app.experiments.joint_step.designs import loop_models, observer_gap
 from app.experiments.joint_step.motion import motion
 
@@ -52,6 +52,28 @@ def _kp_over_ku(a) -> float | None:
 def _zn_deviation(a) -> float | None:
     t = tuning.zn_pid(a)
     return None if t is None else zn.deviation(a.loop.Kp, a.loop.Ki, a.loop.Kd, t)
+
+
+def _band(a, side: int | None) -> float | None:
+    """An edge of the dead band of K_p (0: ε_lo, 1: ε_hi; None: the larger in size)."""
+    band = friction.dead_band(a)
+    if band is None:
+        return None
+    return max(abs(band[0]), abs(band[1])) if side is None else band[side]
+
+
+def _step_over_band(a) -> float | None:
+    """The step over the edge of the dead band on its side: below 1 the step cannot move the joint."""
+    band = friction.dead_band(a)
+    if band is None or a.exp.step == 0:
+        return None
+    edge = band[1] if a.exp.step > 0 else band[0]
+    return a.exp.step / edge if edge else None
+
+
+def _breakaway(a) -> float | None:
+    v = friction.breakaway_voltages(a)
+    return None if v is None else v[1]
 
 
 SO_PEAK_TOL = 0.03           # the crossover is "at the phase peak" within 3 %
@@ -112,6 +134,22 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
              lambda a, s: _kp_over_ku(a)),
     Quantity("zn_pid_deviation", "largest relative gap of (K_p, K_i, K_d) to the Ziegler–Nichols PID", "", "linear",
              lambda a, s: _zn_deviation(a)),
+    Quantity("dead_band_max", "half-width of the dead band of K_p on its wider side, max |ε| at rest",
+             "rad", "linear", lambda a, s: _band(a, None)),
+    Quantity("dead_band_pos", "upper edge of the dead band of K_p, (r d + T_s+) R/(K_p K_m)", "rad", "linear",
+             lambda a, s: _band(a, 1)),
+    Quantity("step_over_band", "the step over the dead band's edge on its side", "", "linear",
+             lambda a, s: _step_over_band(a)),
+    Quantity("breakaway_voltage_pos", "voltage at rest at which the joint breaks away, (r d + T_s+) R/K_m",
+             "V", "linear", lambda a, s: _breakaway(a)),
+    Quantity("joint_moved", "1 if the stepped joint left its angle in the simulation, else 0", "", "sim",
+             lambda a, s: None if s is None else float(friction.moved(a, s))),
+    Quantity("hunting", "1 if the simulated joint hunts (sticks and slips again and again), else 0", "", "sim",
+             lambda a, s: None if s is None else float(s.metrics.get("verdict") == "hunting")),
+    Quantity("hunting_period", "period of the simulated hunting (none when the joint does not hunt)", "s", "sim",
+             lambda a, s: None if s is None or s.metrics.get("verdict") != "hunting" else friction.hunting_period(a, s)),
+    Quantity("abs_end_error", "|θ* − θ| at the end of the run, settled or not", "rad", "sim",
+             _sim("end_error", abs)),
     Quantity("ti_td_ratio", "T_i/T_d of the PID in standard form (a series form needs ≥ 4)", "", "linear",
              lambda a, s: _ti_td(a)),
 )}

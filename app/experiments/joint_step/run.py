@@ -44,7 +44,7 @@ def run_joint_step(exp: JointStep) -> JointStepResult:
         "Km": act.Km, "Kb": act.Kb, "R": act.R, "L": act.L, "Jm": act.Jm, "Bm": act.Bm,
         "step": exp.step, "step_link_rad": act.r * exp.step, "d0": d0, "v_max": act.v_max,
         "duration": exp.duration, "period": exp.period, "dt": exp.dt, "coulomb": exp.coulomb,
-        "reference": exp.reference,
+        "stiction": exp.stiction, "reference": exp.reference,
     }
     for name in ("rate", "T_move", "tau", "antiwindup", "prefilter", "noise", "d_ext", "gravity_ff") + \
             (("wn_des", "zeta_des", "obs_factor", "observer_model", "Q_theta", "Q_omega", "R_u")

@@ -141,7 +141,9 @@ def simulate(exp: JointStep, loops: list[linear.JointLoop]) -> tuple[SimResult, 
     the motion, and the link position just before it. The arm starts at rest under its loops:
     from rest_state when it is known, else after settling in simulation (not returned)."""
     robot = exp.robot
-    sim = Simulator(robot, mode="voltage", dt=exp.dt, coulomb=exp.coulomb)
+    stiction = np.ones(robot.nq)
+    stiction[exp.joint] = exp.stiction          # the stepped joint's; the others slide and stick at T_c
+    sim = Simulator(robot, mode="voltage", dt=exp.dt, coulomb=exp.coulomb, stiction=stiction)
     ctrl = make_joint_controller(exp, loops)
     q0 = robot.q_home()
     d_vec = np.zeros(robot.nq)
@@ -186,7 +188,8 @@ def metrics(exp: JointStep, res: SimResult, q_before: float) -> dict:
         y, band = th - q_before / r, STEP_BAND * abs(exp.step)
     else:
         y, band = err, max(STEP_BAND * float(np.max(np.abs(err), initial=0.0)), ERROR_FLOOR)
-    v = settling.verdict(y, sat, band, None if res.stable else (res.reason or ""))
+    stuck = None if res.stuck is None or not res.stuck[:, k].any() else res.stuck[after, k]
+    v = settling.verdict(y, sat, band, None if res.stable else (res.reason or ""), stuck)
     out.update(stable=v.stable, settled=v.settled, verdict=v.kind, verdict_text=v.text,
                end_error=float(err[-1]) if res.stable and err.size else None,
                final_error=None, overshoot_pct=None, settling_time=None, rise_time=None)

@@ -40,6 +40,7 @@ JOINT_STEP_PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("period", 1e-4, 0.05, "s", "controller sampling period"),
     ParamSpec("dt", 1e-5, 0.01, "s", "simulation time step"),
     ParamSpec("coulomb", 0.0, 1.0, "", "scale of the Coulomb friction (0 = off, 1 = the robot file's)"),
+    ParamSpec("stiction", 1.0, 5.0, "", "static friction T_s over the Coulomb friction T_c of the stepped joint (1 = no stiction)"),
     ParamSpec("rate", -1e4, 1e4, "rad/s", "ramp slope θ̇* (motor side), reference=ramp"),
     ParamSpec("T_move", 0.01, 20.0, "s", "duration of the quintic move, reference=quintic"),
     ParamSpec("tau", 0.0, 1.0, "s", "time constant of the derivative filter (pd, pid_error)"),
@@ -76,6 +77,7 @@ class JointStep:
     period: float = 1e-3
     dt: float = 1e-3
     coulomb: float = 1.0
+    stiction: float = 1.0      # T_s / T_c
     reference: str = "step"    # step | ramp | quintic (a quintic move of size `step` in T_move)
     #                            | pose (every joint moves to the named pose by a quintic in T_move)
     target_pose: str | None = None

@@ -7,11 +7,11 @@ from __future__ import annotations
 
 from typing import Callable
 
-from app.ui.views import core, diagram, joint, pd, pid, track, tuning
+from app.ui.views import core, diagram, friction, joint, pd, pid, track, tuning
 from app.ui.views.base import PlotView, View, ViewContext
 
 VIEWS: dict[str, Callable[[ViewContext], View]] = {**core.VIEWS, **pid.VIEWS, **pd.VIEWS, **joint.VIEWS, **diagram.VIEWS,
-                                                      **track.VIEWS, **tuning.VIEWS}
-PLOTS: tuple[str, ...] = core.PLOTS + pid.PLOTS + pd.PLOTS + joint.PLOTS + diagram.PLOTS + track.PLOTS + tuning.PLOTS
+                                                      **track.VIEWS, **tuning.VIEWS, **friction.VIEWS}
+PLOTS: tuple[str, ...] = core.PLOTS + pid.PLOTS + pd.PLOTS + joint.PLOTS + diagram.PLOTS + track.PLOTS + tuning.PLOTS + friction.PLOTS
 
 __all__ = ["VIEWS", "PLOTS", "View", "PlotView", "ViewContext"]
