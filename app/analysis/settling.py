@@ -25,7 +25,7 @@ TEXT = {"settled": "settled",
         "limit_cycle": "unstable: limit cycle through the voltage limit",
         "growing": "unstable: the oscillation grows",
         "not_settled": "not settled within the run",
-        "hunting": "hunting: it sticks and slips again and again (integral action against static friction)"}
+        "hunting": "hunting: a stick–slip cycle (integral action against static friction)"}
 TAIL = 0.1          # the fraction of the run, at its end, that must lie within the band
 MIN_TAIL = 5        # samples
 KEEP = 0.9          # … and the share of it a limit cycle keeps (a swing dying faster is still ringing)

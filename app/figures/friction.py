@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.figures.common import BLUE, GREEN, GREY, RED, _axis, _note, _spec, _thin, fmt
+from app.figures.common import BLUE, GREEN, GREY, RED, _axis, _spec, _thin, fmt
 from app.figures.data import FrictionPlot
 from app.figures.voltage import saturated_intervals
 
@@ -22,6 +22,13 @@ def _label(text: str, y: float, yref: str, colour: str, below: bool = False) -> 
     return {"text": text, "xref": "x domain", "yref": yref, "x": 1.0, "y": y, "xanchor": "right",
             "yanchor": "top" if below else "bottom", "showarrow": False, "font": {"size": 11, "color": colour},
             "bgcolor": "rgba(255,255,255,0.7)"}
+
+
+def _corner(text: str, yref: str, top: bool) -> dict:
+    """A grey note in the top or bottom left corner of one pair of axes."""
+    return {"text": text, "xref": "x domain", "yref": yref, "x": 0.01, "y": 1.0 if top else 0.0,
+            "xanchor": "left", "yanchor": "top" if top else "bottom", "showarrow": False,
+            "font": {"size": 11, "color": GREY}, "bgcolor": "rgba(255,255,255,0.85)"}
 
 
 def friction_spec(p: FrictionPlot, duration: float) -> dict:
@@ -50,29 +57,33 @@ def friction_spec(p: FrictionPlot, duration: float) -> dict:
         if e_top is not None:
             e_top = max(e_top, 1.2 * float(np.max(np.abs(late))))
             if float(np.max(np.abs(p.error))) > e_top:
-                notes.append(_note(f"ε starts at the step, {fmt(p.step)} rad: off this scale, which is the band's",
-                                   y=0.995, color=GREY, x=0.01, xanchor="left"))
+                notes.append(_corner(f"ε(0) = {fmt(p.step)} rad, off scale",
+                                     "y domain", top=True))
         if float(np.max(np.abs(p.v))) > v_top:
-            notes.append({**_note(f"v peaks at {fmt(float(np.max(np.abs(p.v))))} V at the step (off scale)",
-                                  y=0.43, color=GREY, x=0.01, xanchor="left")})
+            notes.append(_corner(f"v peaks at {fmt(float(np.max(np.abs(p.v))))} V at the step (off scale)",
+                                 "y2 domain", top=False))
     if p.band is not None:
         lo, hi = p.band
         shapes += [_hline(hi, "y", RED, "dash"), _hline(lo, "y", RED, "dash")]
         notes += [_label(f"dead band of K_p: ε ≤ {fmt(hi)} rad", hi, "y", RED),
                   _label(f"ε ≥ {fmt(lo)} rad", lo, "y", RED, below=True)]
         if p.Ki > 0:
-            notes.append(_note("with K_i > 0 the voltage at rest is not K_p ε: the integral moves it while "
-                               "the joint sticks", y=0.6, color=GREY, x=0.01, xanchor="left"))
-    shapes += [_hline(hi_s, "y2", RED, "dash"), _hline(lo_s, "y2", RED, "dash"),
-               _hline(hi_c, "y2", GREEN, "dot"), _hline(lo_c, "y2", GREEN, "dot")]
-    notes += [_label(f"break-away (static) {fmt(hi_s)} V", hi_s, "y2", RED),
-              _label(f"{fmt(lo_s)} V", lo_s, "y2", RED, below=True),
-              _label(f"slide (Coulomb) {fmt(hi_c)} V", hi_c, "y2", GREEN, below=True),
-              _label(f"{fmt(lo_c)} V", lo_c, "y2", GREEN)]
+            notes.append(_corner("K_i > 0: the integral moves v while the joint sticks", "y domain", top=False))
+    shapes += [_hline(hi_s, "y2", RED, "dash"), _hline(lo_s, "y2", RED, "dash")]
+    if abs(hi_s - hi_c) + abs(lo_s - lo_c) <= 1e-9 * (abs(hi_s) + abs(lo_s)):   # T_s = T_c: one pair of lines
+        notes += [_label(f"break-away = slide (T_s = T_c) {fmt(hi_s)} V", hi_s, "y2", RED),
+                  _label(f"{fmt(lo_s)} V", lo_s, "y2", RED, below=True)]
+    else:
+        shapes += [_hline(hi_c, "y2", GREEN, "dot"), _hline(lo_c, "y2", GREEN, "dot")]
+        notes += [_label(f"break-away (static) {fmt(hi_s)} V", hi_s, "y2", RED),
+                  _label(f"{fmt(lo_s)} V", lo_s, "y2", RED, below=True),
+                  {**_corner(f"slide (Coulomb, dotted): {fmt(lo_c)} … {fmt(hi_c)} V", "y2 domain", top=True),
+                   "font": {"size": 11, "color": GREEN}}]
     if p.verdict:
         text = p.verdict + (f" · period {fmt(p.period)} s" if p.period else "")
-        notes.append(_note(text, y=1.0, color=RED if p.period else "#222"))
-        notes[-1]["yanchor"] = "bottom"
+        notes.append({"text": text, "xref": "paper", "yref": "paper", "x": 0.0, "y": 1.0, "xanchor": "left",
+                      "yanchor": "bottom", "showarrow": False,
+                      "font": {"size": 13, "color": RED if p.period else "#222"}})
     layout = {
         "title": f"Dry friction: K_p = {fmt(p.Kp)} V/rad, K_i = {fmt(p.Ki)} V/(rad·s), step {fmt(p.step)} rad",
         "xaxis": _axis("", anchor="y", matches="x2", showticklabels=False, range=[0, duration]),
@@ -81,6 +92,6 @@ def friction_spec(p: FrictionPlot, duration: float) -> dict:
         "xaxis2": _axis("t [s]", anchor="y2", range=[0, duration]),
         "yaxis2": _axis("v [V]", domain=[0.0, 0.42], range=[-v_top, v_top]),
         "shapes": shapes, "annotations": notes, "margin": {"l": 62, "r": 16, "t": 84, "b": 46},
-        "legend": {"orientation": "h", "x": 0, "y": 1.06, "yanchor": "bottom", "font": {"size": 12}},
+        "legend": {"orientation": "h", "x": 0, "y": 1.07, "yanchor": "bottom", "font": {"size": 12}},
     }
     return _spec(data, layout)

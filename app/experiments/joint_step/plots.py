@@ -216,6 +216,7 @@ def friction_plot(a: Analysis, s: Simulation | None) -> figures.FrictionPlot:
         return figures.FrictionPlot(None, None, None, None, **common)
     after = s.t >= 0
     return figures.FrictionPlot(s.t[after], (s.theta_ref - s.theta)[after], s.v[after], friction.stuck(a, s)[after],
-                                verdict=s.metrics.get("verdict_text"),
+                                verdict=("hunting (stick–slip)" if s.metrics.get("verdict") == "hunting"
+                                         else s.metrics.get("verdict_text")),
                                 period=friction.hunting_period(a, s) if s.metrics.get("verdict") == "hunting" else None,
                                 **common)
