@@ -16,17 +16,19 @@ app.experiments.joint_step.plots, turn its analysis into these data).
     sweep          against a parameter: steady errors against K_p, coupling against r
     diagram        the block diagram of the loop (by its Structure)
     motor_diagram  the block diagram of the DC motor
+    joint_data     Markdown: the joint's constants an exercise needs
     tables         Markdown: readout, J_eff note, exercises, Routh, PID forms, symmetric optimum,
                    the motor model
 """
 from app.figures.bode import pd_lead_spec, bode, bode_spec, motor_bode_spec, pid_forms_spec
 from app.figures.common import (BLUE, FONT, GREEN, GREY, MAX_POINTS, ORANGE, RED, figure, fmt, message_spec, placeholder,
                                 placeholder_spec, reference_trace, to_json)
-from app.figures.data import (DesignPoles, PDLead, ErrorVsGain, Frame, FrictionPlot, JointMotion, LocusPlot, LoopModels, ModelStability,
+from app.figures.data import (DesignPoles, PDLead, ErrorVsGain, Frame, FrictionPlot, JointData, JointMotion, LocusPlot, LoopModels, ModelStability,
                               MotorReadout, PIDForms, Readout, Run, StepPlot, StructureCompare, StructureCurve,
                               SymmetricOptimum, ZieglerNicholsPanel)
 from app.figures.diagram import Structure, block_diagram_spec
 from app.figures.friction import friction_spec
+from app.figures.joint_data import joint_data_markdown
 from app.figures.locus import root_locus, root_locus_spec
 from app.figures.motion import disturbance_parts_spec, j_eff_motion_spec
 from app.figures.motor_diagram import motor_diagram_spec
@@ -54,5 +56,5 @@ __all__ = [
     "ziegler_nichols_markdown", "antiwindup_spec", "observer_factors_spec", "motor_speed_step_spec",
     "state_space_spec", "step_response", "step_response_spec", "structure_compare_spec", "tracking_error_spec",
     "tracking_errors_spec",
-    "saturated_intervals", "voltage_spec", "FrictionPlot", "friction_spec",
+    "saturated_intervals", "voltage_spec", "FrictionPlot", "friction_spec", "JointData", "joint_data_markdown",
 ]

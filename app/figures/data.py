@@ -304,3 +304,19 @@ class FrictionPlot:
     Ki: float
     verdict: str | None = None
     period: float | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class JointData:
+    """The numbers of the stepped joint a student computes with, as the page simulates them: its
+    motor and gear (the actuator, with the lesson's sliders applied), the design inertia J_eff
+    [kg·m²], the load r d₀ the motor holds at rest where the step ends [N·m, motor side], the
+    control period [s], and the dry friction (T_c+, T_c−, T_s+, T_s−) [N·m, motor side] or None."""
+
+    joint: int
+    robot: str
+    actuator: Actuator
+    J_eff: float
+    r_d0: float
+    period: float
+    friction: tuple[float, float, float, float] | None = None

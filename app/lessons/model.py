@@ -12,7 +12,8 @@ VIEW_NAMES += ("pid_forms", "antiwindup_compare", "symmetric_optimum", "state_sp
                "observer_factors")
 VIEW_NAMES += ("motor_speed_step", "motor_bode", "motor_diagram", "motor_readout", "j_eff_motion", "disturbance_parts", "gear_sweep")
 VIEW_NAMES += ("structure_compare", "pole_zero", "voltage", "voltage_filter", "routh", "actions", "error_vs_gain", "ramp_error")
-VIEW_NAMES += ("block_diagram", "tracking_error", "xi2_parts", "table_error", "track_readout", "ziegler_nichols", "ramp_laws", "pd_lead", "friction")
+VIEW_NAMES += ("block_diagram", "tracking_error", "xi2_parts", "table_error", "track_readout", "ziegler_nichols", "ramp_laws", "pd_lead", "friction",
+               "joint_data")
 
 # Buttons a lesson may offer (`actions:`, shown by the view "actions"), each with the sliders it
 # sets; app/ui/views/pd.py ACTION_RULES implements exactly these (a unit test checks).

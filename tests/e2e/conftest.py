@@ -84,6 +84,18 @@ def wait_ready(page, run: int | None = None, timeout: float = B.READY_TIMEOUT_S)
     return B.wait_ready(page, run=run, timeout=timeout)
 
 
+def open_default(open_page, lab, lesson_id: str):
+    """A new page on `lesson_id`, made the server's default lesson: (page, run, its session), so
+    that a test can move sliders as a drag does (session.slider(name).value = v)."""
+    from app.headless.shoot import session_of
+
+    lab.default_lesson = lesson_id
+    before = set(lab.sessions)
+    page = open_page()
+    run = wait_ready(page)
+    return page, run, session_of(lab, before)
+
+
 def pytest_terminal_summary(terminalreporter):
     if SCREENSHOTS.is_dir() and any(SCREENSHOTS.glob("*.png")):
         terminalreporter.write_line(f"e2e screenshots: {SCREENSHOTS}")

@@ -4,20 +4,15 @@ with v_max set so that the simulated settling condition holds)."""
 from __future__ import annotations
 
 from app.headless import browser as B
-from app.headless.shoot import session_of
 from app.lessons import load_lessons
 
-from .conftest import wait_ready
+from .conftest import open_default, wait_ready
 
 LESSON = load_lessons()["accuracy"]
 
 
 def test_typed_answer_is_checked_in_the_page(open_page, lab, screenshot_dir):
-    lab.default_lesson = LESSON.id
-    before = set(lab.sessions)
-    page = open_page()
-    run = wait_ready(page)
-    session = session_of(lab, before)
+    page, run, session = open_default(open_page, lab, LESSON.id)
     for name, value in (("Kp", 40.0), ("Kd", 0.256), ("step", 60.0), ("v_max", 170.0)):
         session.slider(name).value = value              # as a drag: the slider's own callback runs
         run = wait_ready(page, run=run + 1)

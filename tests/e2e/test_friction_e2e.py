@@ -7,10 +7,9 @@ from __future__ import annotations
 from app.experiments import joint_step
 from app.experiments.joint_step import friction
 from app.headless import browser as B
-from app.headless.shoot import session_of
 from app.lessons import load_lessons
 
-from .conftest import wait_ready
+from .conftest import open_default, wait_ready
 from .test_stability_e2e import NOTES_JS
 
 LESSON = load_lessons()["pid-friction"]
@@ -23,11 +22,7 @@ def notes(page) -> list[str]:
 
 
 def test_dead_band_then_hunting_on_the_waist(open_page, lab, screenshot_dir):
-    lab.default_lesson = LESSON.id
-    before = set(lab.sessions)
-    page = open_page()
-    run = wait_ready(page)
-    session = session_of(lab, before)
+    page, run, session = open_default(open_page, lab, LESSON.id)
     a = joint_step.analyse(joint_step.from_lesson(LESSON, LESSON.initial_values()))
     lo, hi = friction.dead_band(a)
     shown = notes(page)

@@ -220,3 +220,10 @@ def friction_plot(a: Analysis, s: Simulation | None) -> figures.FrictionPlot:
                                          else s.metrics.get("verdict_text")),
                                 period=friction.hunting_period(a, s) if s.metrics.get("verdict") == "hunting" else None,
                                 **common)
+
+
+def joint_data(a: Analysis) -> figures.JointData:
+    exp = a.exp
+    fr = friction.joint_friction(a)
+    return figures.JointData(exp.joint, exp.robot.title, a.actuator, a.loop.J_eff, friction.held_load(a), exp.period,
+                             (fr.tc_pos, fr.tc_neg, fr.ts_pos, fr.ts_neg) if fr.any else None)

@@ -74,10 +74,11 @@ class PanelView(View):
     linear model alone ignores s). The text is sent only when it changed."""
 
     heading = ""
+    expanded = True          # the folder open when the lesson starts
 
     def __init__(self, ctx: ViewContext):
         with ctx.controls():
-            self.folder = ctx.client.gui.add_folder(self.heading)
+            self.folder = ctx.client.gui.add_folder(self.heading, expand_by_default=self.expanded)
             with self.folder:
                 self.md = ctx.client.gui.add_markdown("…")
 

@@ -70,7 +70,18 @@ class MotorReadoutView(PanelView):
         return figures.motor_readout(plots.motor_readout(a))
 
 
+class JointDataView(PanelView):
+    """The constants of the stepped joint, with units: what the exercises compute with."""
+
+    heading = "Joint data"
+    expanded = False         # one line until the student needs a constant
+
+    def text(self, a: Analysis, s: Simulation | None) -> str:
+        return figures.joint_data_markdown(plots.joint_data(a))
+
+
 VIEWS: dict[str, Callable[[ViewContext], View]] = {
+    "joint_data": JointDataView,
     "motor_speed_step": MotorSpeedStepView,
     "motor_bode": MotorBodeView,
     "motor_readout": MotorReadoutView,
