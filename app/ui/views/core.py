@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Callable
 
+import numpy as np
+
 from app.page import exercises
 from app import figures
 from app.ui import scene, timeline
@@ -52,14 +54,20 @@ class BodeView(PlotView):
         self.show(figures.bode_spec(a.bode, a.stable))
 
 
-def arm_label(s) -> Callable[[int], str]:
+def arm_label(s, joint: int | None = None) -> Callable[[int], str]:
     """The arm's clock label for row i of a simulation: the time, and θ − θ*(0⁻) of the stepped
-    joint when the simulation has one (joint-step: `s.theta`)."""
+    joint when the simulation has one (joint-step: `s.theta`, motor rad), with the same motion at
+    the link in degrees (q = r θ_m) when the joint is known: a step of a few motor radians turns
+    a geared link by a degree or less, and the label says so."""
     t = s.t
     theta = getattr(s, "theta", None)
     if theta is None:
         return lambda i: f"t = {t[i]:.2f} s"
-    return lambda i: f"t = {t[i]:.2f} s · θ − θ*(0⁻) = {theta[i]:.3f} rad"
+    if joint is None:
+        return lambda i: f"t = {t[i]:.2f} s · θ − θ*(0⁻) = {theta[i]:.3f} rad"
+    link_deg = np.degrees(theta * s.result.r[joint])
+    return lambda i: (f"t = {t[i]:.2f} s · θ_m − θ*(0⁻) = {theta[i]:.3f} rad (motor) "
+                      f"= {link_deg[i]:.2f}° at the link")
 
 
 def _ringed_joint(lesson, robot) -> int | None:
@@ -95,7 +103,7 @@ class ArmView(View):
     def simulated(self, a: Analysis, s: Simulation) -> None:
         q_ref = s.result.q_ref
         self.trace.show(s.q, q_ref)
-        self.replay.play(s.t, s.q, arm_label(s), Q_ref=q_ref)
+        self.replay.play(s.t, s.q, arm_label(s, self.joint), Q_ref=q_ref)
 
     def close(self) -> None:
         self.replay.stop()
