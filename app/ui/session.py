@@ -6,6 +6,8 @@ the sliders and post the newest values to the session's Inbox; the worker thread
 newest job — stale values are dropped, never queued — runs the linear analysis, redraws the
 linear views, then simulates (unless newer values arrived meanwhile) and redraws the rest.
 Every callback is guarded: an exception becomes a red notification for this browser only.
+A slider's value is taken (clamped, noted, posted) when app/ui/entry.py says so: a drag at once,
+a number typed into its box after a pause, never a half-typed one.
 
 The status line is a contract with the browser tests: "Status: computing…" while working,
 "Status: up to date · run N" once every view of the N-th completed computation was sent and no
@@ -13,6 +15,7 @@ newer values wait (a computation finished while newer values came in stays "comp
 """
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import inspect
 from collections import deque
@@ -29,6 +32,7 @@ from app.page import variants
 from app.experiments.registry import get as experiment_type
 from app import figures
 from app.ui import scene
+from app.ui.entry import Entry, Taken, box_decimals
 from app.ui.timeline import SETTLE_S
 from app.ui.views import PLOTS, VIEWS, PlotView, View, ViewContext
 
@@ -135,6 +139,9 @@ class Session:
         self._views: list[View] = []
         self._lesson_handles: list = []
         self._sliders: dict[str, Any] = {}
+        self._entries: dict[str, Entry] = {}          # the typed-entry state of each slider
+        self._entry_lock = threading.Lock()           # the event loop and set_values' callers
+        self._timers: dict[str, asyncio.TimerHandle] = {}
         self._j_eff_md = None
         self._closed = False
         self._build_chrome()
@@ -370,17 +377,19 @@ class Session:
             self._views.append(VIEWS[name](ctx))
 
     def _add_slider(self, spec: Slider) -> None:
-        shown = lambda v: round(v / spec.scale, 12)  # noqa: E731
-        handle = self.client.gui.add_slider(spec.label, min=shown(spec.min), max=shown(spec.max),
-                                            step=shown(spec.step), initial_value=shown(spec.initial),
+        lo, hi, step, v0 = (round(v / spec.scale, 12) for v in (spec.min, spec.max, spec.step, spec.initial))
+        handle = self.client.gui.add_slider(spec.label, min=lo, max=hi, step=step, initial_value=v0,
                                             hint=f"{spec.symbol}: {spec.min:g} … {spec.max:g}")
+        decimals = box_decimals(lo, hi, step, v0)
+        handle.precision = decimals                   # a point can be typed beside an integer step
         self._sliders[spec.name] = handle
+        self._entries[spec.name] = Entry(lo, hi, step, v0, decimals)
         lesson_id = self.lesson.id
 
         @handle.on_update
         @self.guarded
         async def _(event) -> None:
-            self.on_slider(lesson_id, spec, handle)
+            self.on_slider(lesson_id, spec, handle, from_browser=event.client is not None)
 
     def _add_choice(self, choice) -> None:
         """A dropdown for a text-valued experiment field (lessons.CHOICE_FIELDS)."""
@@ -406,21 +415,53 @@ class Session:
             spec = self.lesson.slider(name)
             value = spec.clamp(value)
             self.values[name] = value
-            self._sliders[name].value = round(value / spec.scale, 12)
+            shown = round(value / spec.scale, 12)
+            with self._entry_lock:                    # ends any typing in its box
+                self._entries[name].moved(shown)
+            self._sliders[name].value = shown
         self.inbox.post_values(lesson_id, self.values)
 
-    def on_slider(self, lesson_id: str, spec: Slider, handle) -> None:
-        """A slider moved (or a number was typed): clamp, remember, post the newest values."""
+    def on_slider(self, lesson_id: str, spec: Slider, handle, from_browser: bool = True) -> None:
+        """A slider's value changed: a key in its box or a drag (from the browser), or the server
+        set it. The typed-entry rules (app/ui/entry.py) say whether it is taken now or later."""
         if self.lesson is None or lesson_id != self.lesson.id:
             return
-        si = float(handle.value) * spec.scale
-        value = spec.clamp(si)
-        if abs(value - si) > 1e-12 * max(1.0, abs(si)):
-            handle.value = round(value / spec.scale, 12)
+        entry = self._entries[spec.name]
+        with self._entry_lock:
+            taken = entry.receive(handle.value) if from_browser else entry.moved(handle.value)
+        self._take(lesson_id, spec, handle, taken)
+        self._schedule(lesson_id, spec, handle, entry)
+
+    def _schedule(self, lesson_id: str, spec: Slider, handle, entry: Entry) -> None:
+        """Poll the entry when its held value is due (on the event loop, where its values come)."""
+        if (old := self._timers.pop(spec.name, None)) is not None:
+            old.cancel()
+        if entry.deadline is None:
+            return
+
+        @self.guarded
+        def due() -> None:
+            if self._entries.get(spec.name) is not entry:         # the lesson was left meanwhile
+                return
+            with self._entry_lock:
+                taken = entry.poll()
+            self._take(lesson_id, spec, handle, taken)
+            self._schedule(lesson_id, spec, handle, entry)       # a timer that fired early waits again
+
+        delay = max(0.0, entry.deadline - entry.clock()) + 0.005
+        self._timers[spec.name] = asyncio.get_running_loop().call_later(delay, due)
+
+    def _take(self, lesson_id: str, spec: Slider, handle, taken: Taken | None) -> None:
+        """Use a taken value: a clamped one is written back into the box and said, once."""
+        if taken is None or self.lesson is None or lesson_id != self.lesson.id:
+            return
+        if taken.clamped:
+            handle.value = taken.value
             self.client.add_notification(
                 title="Value clamped", color="yellow", auto_close_seconds=6.0,
-                body=f"{spec.symbol} = {si / spec.scale:g} is outside {spec.min / spec.scale:g} … "
-                     f"{spec.max / spec.scale:g} {spec.unit}: set to {value / spec.scale:g}.")
+                body=f"{spec.symbol} = {taken.typed:g} is outside {spec.min / spec.scale:g} … "
+                     f"{spec.max / spec.scale:g} {spec.unit}: set to {taken.value:g}.")
+        value = spec.clamp(taken.value * spec.scale)
         if self.values.get(spec.name) == value:
             return
         self.values[spec.name] = value
@@ -467,6 +508,7 @@ class Session:
             with contextlib.suppress(Exception):
                 h.remove()
         self._views, self._lesson_handles, self._sliders, self._j_eff_md = [], [], {}, None
+        self._entries, self._timers = {}, {}          # a timer still due finds no entry of its own
 
     # --- end -------------------------------------------------------------------------------------
     def slider(self, name: str):
