@@ -370,6 +370,13 @@ def slider(page, label: str):
     return page.locator(f"[id='{sid}'] [role=slider]")
 
 
+def slider_box(page, label: str):
+    """The number box beside the slider labelled `label` (viser puts it next to the track)."""
+    slider(page, label)                                   # the same lookup, the same error
+    sid = page.evaluate(_SLIDER_ID_JS, label)
+    return page.locator(f"[id='{sid}']").locator("xpath=..").locator("input:not([type=hidden])")
+
+
 def slider_labels(page) -> list[str]:
     return page.evaluate(r"""() => Array.from(document.querySelectorAll("label[for]"))
         .filter((l) => { const r = document.getElementById(l.getAttribute("for")); return r && r.querySelector("[role=slider]"); })

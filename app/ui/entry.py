@@ -37,7 +37,8 @@ A held value is taken when its time is up (`poll`). A value the server writes in
 (`moved`: a tuning action, or a test driving the handle) is taken at once and ends any holding.
 The pause counts from the last key that changed the number: the point and zeros after it change
 nothing, and viser's server drops a value equal to the one it holds before any callback sees it,
-so "0.005" is three silent keys after "0". PAUSE_S covers four such keys at 250 ms each.
+so "0.005" is three silent keys after "0". PAUSE_S covers four such keys at 250 ms each; a held
+0, nearly always the start of "0.0…", waits ZERO_S more.
 
 What this cannot do: keys closer than DRAG_GAP_S, on the grid, are taken as they come (the final
 value still wins); a key that lands one grid step away from the number before (0.01 → 0.011 with
@@ -55,6 +56,7 @@ from decimal import Decimal
 from typing import Callable
 
 PAUSE_S = 1.2          # a typed value is taken after this long without a change of the number
+ZERO_S = 0.8           # and a held 0 this much longer (its point and zeros send nothing)
 DRAG_GAP_S = 0.07      # viser's client sends a drag at most every 50 ms
 EXTRA_DECIMALS = 2     # digits a student may type beyond those of the slider's step
 MAX_DECIMALS = 8
@@ -169,7 +171,7 @@ class Entry:
         return self._take(v)
 
     def _hold(self, v: float, now: float) -> None:
-        self.held, self.deadline = v, now + PAUSE_S
+        self.held, self.deadline = v, now + PAUSE_S + (ZERO_S if v == 0 else 0.0)
         return None
 
     def _take(self, v: float) -> Taken:

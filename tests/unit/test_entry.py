@@ -165,6 +165,20 @@ def test_backspace_and_a_new_digit_are_typing():
     assert e.poll() == Taken(40.0, 40.0)
 
 
+def test_a_held_zero_waits_for_its_silent_point_and_zeros():
+    """"0", ".", "0", "0", "5": the server hears 0, then nothing for three keys, then 0.005."""
+    e, clock = make(0.005, 0.1, 0.0001, 0.0093)            # effective-inertia's r
+    assert e.receive(0.0) is None
+    clock.t += E.PAUSE_S + 0.1                              # slower than a pause, quicker than a held 0's
+    assert e.poll() is None
+    assert e.receive(0.005) is None
+    clock.t += E.PAUSE_S
+    assert e.poll() == Taken(0.005, 0.005)
+    e.receive(0.0)
+    clock.t += E.PAUSE_S + E.ZERO_S
+    assert e.poll() == Taken(0.005, 0.0)                    # a 0 left alone is clamped in the end
+
+
 @pytest.mark.parametrize("keys, want", [("0.85", 0.85), ("0.005", 0.01), ("12", 12.0)])
 def test_inductance_in_mH(keys, want):
     """actuated-joint's L box (shown in mH, 0.01 … 50): "0" first, below the minimum."""
@@ -220,7 +234,7 @@ def test_every_box_of_every_lesson_takes_what_was_typed_and_nothing_before():
                     continue
                 clock.t += 5
                 assert type_keys(e, clock, keys, human(len(keys), cases)) == [], (lesson.id, sl.name, keys)
-                clock.t += E.PAUSE_S
+                clock.t += E.PAUSE_S + E.ZERO_S
                 t = e.poll()
                 assert t is not None and t.typed == float(keys), (lesson.id, sl.name, keys)
                 assert t.value == min(max(float(keys), lo), hi)
