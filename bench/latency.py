@@ -65,10 +65,11 @@ def free_port() -> int:
 
 def values_for(spec, n: int) -> list[float]:
     """n slider values walking back and forth over the middle of the range, one step apart
-    (what a student dragging the slider sends), rounded to the slider's grid."""
-    lo, hi = spec.min / spec.scale, spec.max / spec.scale
-    start = lo + 0.2 * (hi - lo)
-    step = spec.step / spec.scale * max(1, round(0.01 * (hi - lo) / (spec.step / spec.scale)))
+    (what a student dragging the slider sends), on the slider's grid min + k·step: the session
+    takes a value off it as typed, after a pause (app/ui/entry.py)."""
+    lo, hi, grid = spec.min / spec.scale, spec.max / spec.scale, spec.step / spec.scale
+    start = lo + grid * round(0.2 * (hi - lo) / grid)
+    step = grid * max(1, round(0.01 * (hi - lo) / grid))
     out, v, d = [], start, step
     for _ in range(n):
         v += d

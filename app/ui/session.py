@@ -536,4 +536,4 @@ class Session:
         for t in threads:
             if t is not threading.current_thread():
                 t.join(timeout)
-        self._views, self._lesson_handles, self._sliders = [], [], {}
+        self._views, self._lesson_handles, self._sliders, self._entries = [], [], {}, {}
