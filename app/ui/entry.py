@@ -113,7 +113,7 @@ class Entry:
 
     def _one_key(self, a: float, b: float) -> bool:
         ta, tb = self.text(a), self.text(b)
-        return ta != tb and (ta.startswith(tb) or tb.startswith(ta))
+        return ta != tb and (_extends(ta, tb) or _extends(tb, ta))
 
     def clamp(self, x: float) -> float:
         return min(max(float(x), self.lo), self.hi)
@@ -178,3 +178,9 @@ class Entry:
         value = self.clamp(v)
         self.shown, self.held, self.deadline = value, None, None
         return Taken(value, v)
+
+
+def _extends(longer: str, prefix: str) -> bool:
+    """`longer` is `prefix` with keys typed after it. "-0" arrives as 0 (the minus sign alone sends
+    nothing, and −0 is 0), so "−0.5" extends "0" too."""
+    return longer.startswith(prefix) or (prefix == "0" and longer.startswith("-0"))
