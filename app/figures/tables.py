@@ -283,11 +283,15 @@ def _given(lesson, name: str, value) -> str:
     return f"{lesson.slider(name).symbol} = {fmt(value / lesson.slider(name).scale)}"
 
 
-def exercises(lesson, states) -> list[tuple[str, bool]]:
+def exercises(lesson, states, done: set[int] = frozenset()) -> list[tuple[str, bool]]:
     """Per exercise (app.page.exercises.evaluate's states): Markdown — the question and where
-    the current run stands on each condition (and the typed answer) — and whether the run meets it."""
+    the current run stands on each condition (and the typed answer) — and whether the run meets it.
+    `done`: the exercises (indices from 0) the student has already passed; one not met by the
+    current run says so above its live check."""
     out = []
     for st in states:
+        kept = (f'<span style="color:{GREEN}">**✓ Done earlier** (kept);</span> the check below is live.\n\n'
+                if st.number - 1 in done and not st.passed else "")
         if st.missing:
             need = ", ".join(_given(lesson, n, st.given[n]) for n in st.missing)
             state = f"○ First set {need}."
@@ -306,7 +310,7 @@ def exercises(lesson, states) -> list[tuple[str, bool]]:
                 lines.append(_answer(st.answer))
             head = [f'<span style="color:{GREEN}">**✓ Done.**</span>'] if st.passed else []
             state = "\n\n".join(head + lines)
-        out.append((f"**Exercise {st.number}.** {st.question}\n\n{state}", st.passed))
+        out.append((f"**Exercise {st.number}.** {st.question}\n\n{kept}{state}", st.passed))
     return out
 
 

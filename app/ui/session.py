@@ -31,6 +31,7 @@ from app.params import ParamError
 from app.page import variants
 from app.experiments.registry import get as experiment_type
 from app import figures
+from app.ui import progress as progress_store
 from app.ui import scene
 from app.ui.entry import Entry, Taken, box_decimals
 from app.ui.timeline import SETTLE_S
@@ -129,6 +130,7 @@ class Session:
         self.lessons = lessons
         self.lesson: Lesson | None = None
         self.values: dict[str, float] = {}
+        self.kept = progress_store.Progress()       # this browser's progress in the lesson (app/ui/progress.py)
         self.run = 0                                  # computations completed and sent
         self.shown_values: dict[str, float] = {}     # the values of the run on screen
         self._sim_seconds = 0.0                       # recent simulation time (moving average)
@@ -226,10 +228,31 @@ class Session:
 
     def _remembered(self) -> str | None:
         """The last lesson this browser opened (its localStorage), if it answers in time."""
+        return self._read_storage(STORAGE_KEY)
+
+    def _read_storage(self, key: str) -> str | None:
+        """An item of this browser's localStorage (None if absent or if it does not answer in time)."""
         try:
-            return self.client.local_storage.get_item(STORAGE_KEY, timeout=1.5)
+            return self.client.local_storage.get_item(key, timeout=1.5)
         except Exception:
             return None
+
+    def _save_progress(self, lesson_id: str) -> None:
+        """Write the lesson's progress (values, exercises done, answers typed) to the browser."""
+        if self.lesson is None or lesson_id != self.lesson.id or self._closed:
+            return
+        with contextlib.suppress(Exception):
+            self.client.local_storage.set_item(progress_store.key(lesson_id), progress_store.encode(self.kept))
+
+    def reset_lesson(self) -> None:
+        """Forget this browser's progress in the lesson and open it afresh."""
+        if self.lesson is None:
+            return
+        lesson_id = self.lesson.id
+        with contextlib.suppress(Exception):
+            self.client.local_storage.remove_item(progress_store.key(lesson_id))
+        self.kept = progress_store.Progress()
+        self.inbox.post_lesson(lesson_id)
 
     def _set_status(self, text: str, progress: float | None = None) -> None:
         if self.status.content != text:
@@ -293,6 +316,8 @@ class Session:
         self._drawn_at = time.monotonic()
         self.run += 1
         self.shown_values = dict(values)
+        self.kept.values = dict(values)
+        self._save_progress(lesson_id)
         if self.inbox.pending():      # newer values came while these were drawn: not up to date yet
             self._set_status(STATUS_COMPUTING, 90.0)
         else:
@@ -318,7 +343,8 @@ class Session:
             raise ParamError(f"no lesson {lesson_id!r}")
         self._teardown_lesson()
         self.lesson = lesson
-        self.values = lesson.initial_values()
+        self.kept = progress_store.decode(lesson, self._read_storage(progress_store.key(lesson.id)))
+        self.values = {**lesson.initial_values(), **self.kept.values}
         self.picker.value = lesson.label
         with contextlib.suppress(Exception):
             self.client.local_storage.set_item(STORAGE_KEY, lesson.id)
@@ -331,6 +357,9 @@ class Session:
         self._lesson_handles.append(container)
         groups: dict[str, Any] = {}
         with container:
+            reset = gui.add_button("Reset this lesson", icon=None,
+                                   hint="Forget the values and the exercises done in this lesson (this browser)")
+            reset.on_click(self.guarded(lambda _event: self.reset_lesson()))
             for spec in lesson.sliders:
                 if spec.group not in groups:
                     groups[spec.group] = gui.add_folder(spec.group)
@@ -371,13 +400,15 @@ class Session:
         ctx = ViewContext(self.client, lesson, controls, plot_tab, on_camera=self._frame_camera,
                           simulation_is_slow=lambda: self._sim_seconds > SLOW_SIMULATION_S,
                           set_values=lambda values: self.set_values(lesson.id, values),
-                          show_time=self._show_time)
+                          show_time=self._show_time, progress=self.kept,
+                          save_progress=lambda: self._save_progress(lesson.id))
         # plots in the lesson's order (the first one alone on top), then the rest
         for name in plots + [v for v in lesson.views if v not in PLOTS]:
             self._views.append(VIEWS[name](ctx))
 
     def _add_slider(self, spec: Slider) -> None:
-        lo, hi, step, v0 = (round(v / spec.scale, 12) for v in (spec.min, spec.max, spec.step, spec.initial))
+        lo, hi, step, v0 = (round(v / spec.scale, 12) for v in (spec.min, spec.max, spec.step,
+                                                                 self.values.get(spec.name, spec.initial)))
         handle = self.client.gui.add_slider(spec.label, min=lo, max=hi, step=step, initial_value=v0,
                                             hint=f"{spec.symbol}: {spec.min:g} … {spec.max:g}")
         decimals = box_decimals(lo, hi, step, v0)
@@ -393,7 +424,8 @@ class Session:
 
     def _add_choice(self, choice) -> None:
         """A dropdown for a text-valued experiment field (lessons.CHOICE_FIELDS)."""
-        handle = self.client.gui.add_dropdown(choice.label, options=choice.options, initial_value=choice.initial)
+        handle = self.client.gui.add_dropdown(choice.label, options=choice.options,
+                                              initial_value=self.values.get(choice.name, choice.initial))
         self._sliders[choice.name] = handle
         lesson_id = self.lesson.id
 

@@ -434,7 +434,7 @@ def test_arm_label_uses_theta_only_when_the_simulation_has_it():
     assert arm_label(Plain())(1) == "t = 0.25 s"
     assert arm_label(Step())(1) == "t = 0.25 s · θ − θ*(0⁻) = 0.125 rad"
     # the link turns r θ_m: 0.01 · 0.125 rad = 0.0716°
-    assert arm_label(Geared(), 1)(1) == "t = 0.25 s · θ_m − θ*(0⁻) = 0.125 rad (motor) = 0.07° at the link"
+    assert arm_label(Geared(), 1)(1) == "t = 0.25 s · θ − θ*(0⁻) = 0.125 rad motor, 0.07° link"
 
 
 def test_arm_view_with_fake_client_traces_and_ghosts_a_real_run():

@@ -41,6 +41,10 @@ class ViewContext:
     # the time the arm shows [s] → the plots' time cursors; send=False: only remember it (the
     # figures drawn next carry it)
     show_time: Callable[[float | None, bool], None] = lambda t, send=True: None
+    # this browser's progress in the lesson (app.ui.progress.Progress: exercises done, answers
+    # typed), and how to keep it after a change
+    progress: object = None
+    save_progress: Callable[[], None] = lambda: None
 
 
 class View:

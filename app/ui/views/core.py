@@ -9,6 +9,7 @@ import numpy as np
 from app.page import exercises
 from app import figures
 from app.ui import scene, timeline
+from app.ui.progress import Progress
 from app.experiments.joint_step import Analysis, Simulation, plots
 from app.experiments.registry import get as experiment_type
 from app.ui.views.base import PanelView, PlotView, View, ViewContext
@@ -66,8 +67,7 @@ def arm_label(s, joint: int | None = None) -> Callable[[int], str]:
     if joint is None:
         return lambda i: f"t = {t[i]:.2f} s · θ − θ*(0⁻) = {theta[i]:.3f} rad"
     link_deg = np.degrees(theta * s.result.r[joint])
-    return lambda i: (f"t = {t[i]:.2f} s · θ_m − θ*(0⁻) = {theta[i]:.3f} rad (motor) "
-                      f"= {link_deg[i]:.2f}° at the link")
+    return lambda i: f"t = {t[i]:.2f} s · θ − θ*(0⁻) = {theta[i]:.3f} rad motor, {link_deg[i]:.2f}° link"
 
 
 def _ringed_joint(lesson, robot) -> int | None:
@@ -131,7 +131,11 @@ class ExerciseView(View):
     def __init__(self, ctx: ViewContext):
         self.lesson = ctx.lesson
         self.values_of = experiment_type(ctx.lesson.scenario.experiment).values_of
-        self.answers: dict[int, float] = {}          # exercise index → the number typed (once typed)
+        # kept by the browser (app.ui.progress): exercise index → the number typed, and the
+        # exercises once passed — done stays done whatever the sliders do next
+        self.kept = ctx.progress if ctx.progress is not None else Progress()
+        self.save = ctx.save_progress
+        self.answers: dict[int, float] = self.kept.answers
         self.boxes = {}
         self._last: tuple | None = None
         with ctx.controls():
@@ -145,11 +149,12 @@ class ExerciseView(View):
         self.passed: list[bool] = [False] * len(self.mds)
 
     def _box(self, ctx: ViewContext, i: int, answer):
-        box = ctx.client.gui.add_number(answer.label, 0.0, step=answer.step, hint="Your answer")
+        box = ctx.client.gui.add_number(answer.label, self.answers.get(i, 0.0), step=answer.step, hint="Your answer")
 
         @box.on_update
         def _(_event) -> None:
             self.answers[i] = float(box.value)
+            self.save()
             if self._last is not None:
                 self._show(*self._last)
         return box
@@ -157,11 +162,15 @@ class ExerciseView(View):
     def _show(self, a: Analysis, s: Simulation | None) -> None:
         self._last = (a, s)
         states = exercises.evaluate(self.lesson, a, s, self.values_of(a), dict(self.answers))
-        results = figures.exercises(self.lesson, states)
+        results = figures.exercises(self.lesson, states, done=self.kept.done)
         for md, (text, _) in zip(self.mds, results):
             if md.content != text:
                 md.content = text
         self.passed = [ok for _, ok in results]
+        newly = {i for i, ok in enumerate(self.passed) if ok} - self.kept.done
+        if newly:
+            self.kept.done |= newly
+            self.save()
 
     def linear(self, a: Analysis) -> None:
         self._show(a, None)
