@@ -34,7 +34,7 @@ from app.figures.motion import disturbance_parts_spec, j_eff_motion_spec
 from app.figures.motor_diagram import motor_diagram_spec
 from app.figures.pole_map import pole_map_spec, pole_zero_spec
 from app.figures.sweep import error_vs_gain_spec, gear_sweep_spec
-from app.figures.tables import (exercises, inertia_note, j_eff_note, motor_readout, pct, pid_forms_table, readout,
+from app.figures.tables import (exercise_focus, exercises, inertia_note, j_eff_note, motor_readout, pct, pid_forms_table, readout,
                                 routh_markdown, stability_markdown, stability_panel, symmetric_optimum_text,
                                 ziegler_nichols_markdown)
 from app.figures.time_response import (antiwindup_spec, motor_speed_step_spec, observer_factors_spec, state_space_spec,
@@ -51,7 +51,7 @@ __all__ = [
     "StepPlot", "StructureCompare", "StructureCurve", "SymmetricOptimum", "ZieglerNicholsPanel",
     "Structure", "block_diagram_spec", "root_locus", "root_locus_spec", "disturbance_parts_spec",
     "j_eff_motion_spec", "motor_diagram_spec", "pole_map_spec", "pole_zero_spec", "error_vs_gain_spec",
-    "gear_sweep_spec", "exercises", "inertia_note", "j_eff_note", "motor_readout", "pct", "pid_forms_table",
+    "gear_sweep_spec", "exercise_focus", "exercises", "inertia_note", "j_eff_note", "motor_readout", "pct", "pid_forms_table",
     "readout", "routh_markdown", "stability_markdown", "stability_panel", "symmetric_optimum_text",
     "ziegler_nichols_markdown", "antiwindup_spec", "observer_factors_spec", "motor_speed_step_spec",
     "state_space_spec", "step_response", "step_response_spec", "structure_compare_spec", "tracking_error_spec",

@@ -283,35 +283,61 @@ def _given(lesson, name: str, value) -> str:
     return f"{lesson.slider(name).symbol} = {fmt(value / lesson.slider(name).scale)}"
 
 
+def exercise_state(lesson, st, done: set[int] = frozenset(), sep: str = "\n\n") -> str:
+    """Markdown: where the current run stands on one exercise (its conditions, its typed answer),
+    behind "done earlier" when the student passed it before and the run no longer meets it; the
+    lines joined by `sep`."""
+    kept = ([f'<span style="color:{GREEN}">**✓ Done earlier** (kept);</span> the check below is live.']
+            if st.number - 1 in done and not st.passed else [])
+    if st.missing:
+        need = ", ".join(_given(lesson, n, st.given[n]) for n in st.missing)
+        lines = [f"○ First set {need}."]
+    elif st.waiting:
+        lines = ["… waiting for the simulation"]
+    elif len(st.conditions) == 1 and st.answer is None:
+        c = st.conditions[0]
+        shown = fmt(c.value, unit=c.unit)
+        if st.passed:
+            lines = [f'<span style="color:{GREEN}">**✓ Done:**</span> {c.label} = {shown}.']
+        else:
+            lines = [f"○ Not yet: {c.label} = {shown}; wanted {c.wanted} {c.unit}".rstrip() + "."]
+    else:                        # several conditions and/or a typed answer: one line each
+        lines = [_condition(c) for c in st.conditions]
+        if st.answer is not None:
+            lines.append(_answer(st.answer))
+        if st.passed:
+            lines.insert(0, f'<span style="color:{GREEN}">**✓ Done.**</span>')
+    return sep.join(kept + lines)
+
+
 def exercises(lesson, states, done: set[int] = frozenset()) -> list[tuple[str, bool]]:
     """Per exercise (app.page.exercises.evaluate's states): Markdown — the question and where
     the current run stands on each condition (and the typed answer) — and whether the run meets it.
     `done`: the exercises (indices from 0) the student has already passed; one not met by the
     current run says so above its live check."""
-    out = []
-    for st in states:
-        kept = (f'<span style="color:{GREEN}">**✓ Done earlier** (kept);</span> the check below is live.\n\n'
-                if st.number - 1 in done and not st.passed else "")
-        if st.missing:
-            need = ", ".join(_given(lesson, n, st.given[n]) for n in st.missing)
-            state = f"○ First set {need}."
-        elif st.waiting:
-            state = "… waiting for the simulation"
-        elif len(st.conditions) == 1 and st.answer is None:
-            c = st.conditions[0]
-            shown = fmt(c.value, unit=c.unit)
-            if st.passed:
-                state = f'<span style="color:{GREEN}">**✓ Done:**</span> {c.label} = {shown}.'
-            else:
-                state = f"○ Not yet: {c.label} = {shown}; wanted {c.wanted} {c.unit}".rstrip() + "."
-        else:                        # several conditions and/or a typed answer: one line each
-            lines = [_condition(c) for c in st.conditions]
-            if st.answer is not None:
-                lines.append(_answer(st.answer))
-            head = [f'<span style="color:{GREEN}">**✓ Done.**</span>'] if st.passed else []
-            state = "\n\n".join(head + lines)
-        out.append((f"**Exercise {st.number}.** {st.question}\n\n{kept}{state}", st.passed))
-    return out
+    return [(f"**Exercise {st.number}.** {st.question}\n\n{exercise_state(lesson, st, done)}", st.passed)
+            for st in states]
+
+
+def working_on(states, done: set[int]) -> int | None:
+    """The exercise (index from 0) the student is working on: the first one not done before this
+    run whose given values the sliders hold (so one the run has just passed shows its ✓ once),
+    else the first not done; None when all are done."""
+    todo = [i for i in range(len(states)) if i not in done]
+    ready = [i for i in todo if not states[i].missing]
+    return ready[0] if ready else (todo[0] if todo else None)
+
+
+def exercise_focus(lesson, states, done: set[int]) -> str:
+    """Markdown, one short block for the top of the controls: the exercise being worked on and its
+    live state (the full text stays in the Exercises folder)."""
+    if not states:
+        return ""
+    i = working_on(states, done)
+    if i is None:
+        return f'<span style="color:{GREEN}">**✓ All {len(states)} exercises done.**</span>'
+    st = states[i]
+    return f"**Exercise {st.number} of {len(states)}** (below) · {exercise_state(lesson, st, done, sep=' · ')}"
 
 
 def _condition(c) -> str:

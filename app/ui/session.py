@@ -357,9 +357,8 @@ class Session:
         self._lesson_handles.append(container)
         groups: dict[str, Any] = {}
         with container:
-            reset = gui.add_button("Reset this lesson", icon=None,
-                                   hint="Forget the values and the exercises done in this lesson (this browser)")
-            reset.on_click(self.guarded(lambda _event: self.reset_lesson()))
+            # the exercise being worked on, with its live state, above the sliders it asks for
+            focus = gui.add_markdown("")
             for spec in lesson.sliders:
                 if spec.group not in groups:
                     groups[spec.group] = gui.add_folder(spec.group)
@@ -400,11 +399,15 @@ class Session:
         ctx = ViewContext(self.client, lesson, controls, plot_tab, on_camera=self._frame_camera,
                           simulation_is_slow=lambda: self._sim_seconds > SLOW_SIMULATION_S,
                           set_values=lambda values: self.set_values(lesson.id, values),
-                          show_time=self._show_time, progress=self.kept,
+                          show_time=self._show_time, progress=self.kept, show_focus=lambda text: _set_md(focus, text),
                           save_progress=lambda: self._save_progress(lesson.id))
         # plots in the lesson's order (the first one alone on top), then the rest
         for name in plots + [v for v in lesson.views if v not in PLOTS]:
             self._views.append(VIEWS[name](ctx))
+        with container:
+            reset = gui.add_button("Reset this lesson",
+                                   hint="Forget the values and the exercises done in this lesson (this browser)")
+            reset.on_click(self.guarded(lambda _event: self.reset_lesson()))
 
     def _add_slider(self, spec: Slider) -> None:
         lo, hi, step, v0 = (round(v / spec.scale, 12) for v in (spec.min, spec.max, spec.step,
@@ -569,3 +572,9 @@ class Session:
             if t is not threading.current_thread():
                 t.join(timeout)
         self._views, self._lesson_handles, self._sliders, self._entries = [], [], {}, {}
+
+
+def _set_md(md, text: str) -> None:
+    """Send a Markdown element's text only when it changed."""
+    if md.content != text:
+        md.content = text

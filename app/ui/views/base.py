@@ -45,6 +45,8 @@ class ViewContext:
     # typed), and how to keep it after a change
     progress: object = None
     save_progress: Callable[[], None] = lambda: None
+    # the short block above the sliders: the exercise being worked on and its live state
+    show_focus: Callable[[str], None] = lambda text: None
 
 
 class View:

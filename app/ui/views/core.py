@@ -135,6 +135,7 @@ class ExerciseView(View):
         # exercises once passed — done stays done whatever the sliders do next
         self.kept = ctx.progress if ctx.progress is not None else Progress()
         self.save = ctx.save_progress
+        self.focus = ctx.show_focus
         self.answers: dict[int, float] = self.kept.answers
         self.boxes = {}
         self._last: tuple | None = None
@@ -167,6 +168,7 @@ class ExerciseView(View):
             if md.content != text:
                 md.content = text
         self.passed = [ok for _, ok in results]
+        self.focus(figures.exercise_focus(self.lesson, states, self.kept.done))
         newly = {i for i, ok in enumerate(self.passed) if ok} - self.kept.done
         if newly:
             self.kept.done |= newly
