@@ -6,7 +6,8 @@ bare loop over the same number of steps.
 
     python bench/sim.py [--repeat 5]
 
-Prints, per robot, the best-of-N times and the ratio ours / bare. Ratios, not absolute times,
+Prints, per robot, the best-of-N times and the ratio ours / bare; and the PUMA run with its dry
+friction (sticking) against the same run without it. Ratios, not absolute times,
 are what compare across runs: these machines are noisy.
 """
 from __future__ import annotations
@@ -42,8 +43,8 @@ def bare_loop(robot, steps: int) -> float:
     return time.perf_counter() - t0
 
 
-def ours(robot, steps: int) -> float:
-    sim = Simulator(robot, mode="voltage", dt=DT)
+def ours(robot, steps: int, coulomb: float = 1.0) -> float:
+    sim = Simulator(robot, mode="voltage", dt=DT, coulomb=coulomb)
     n = robot.nq
     q0 = robot.q_home()
     q1 = q0 + np.array([a.r for a in robot.actuators]) * 5.0
@@ -75,6 +76,13 @@ def main() -> None:
         b = min(bare_loop(robot, steps) for _ in range(args.repeat))
         o = min(ours(robot, steps) for _ in range(args.repeat))
         print(f"{name:<10}{b / steps * 1e6:>14.2f}{o / steps * 1e6:>14.2f}{o / b:>8.2f}{o * 1e3:>16.1f}")
+    print(f"\ndry friction (sticking, app/physics/friction.py): the same PUMA run with and without it\n"
+          f"{'robot':<10}{'no friction µs':>16}{'friction µs':>14}{'ratio':>8}")
+    for name in ("puma560",):
+        robot = load_robot(name)
+        off = min(ours(robot, steps, coulomb=0.0) for _ in range(args.repeat))
+        on = min(ours(robot, steps) for _ in range(args.repeat))
+        print(f"{name:<10}{off / steps * 1e6:>16.2f}{on / steps * 1e6:>14.2f}{on / off:>8.2f}")
     print(f"\njoint-track, puma560 qz → qs (2 s at 1 kHz, voltage mode)\n"
           f"{'controller':<26}{'bare µs/step':>14}{'ours µs/step':>14}{'ratio':>8}{'run (ms)':>12}")
     puma = load_robot("puma560")

@@ -133,28 +133,21 @@ class DryFriction:
         armature) leaves of tau. Plain floats where numpy's per-call cost would dominate."""
         locked, ldata = pat.locked(model, q)
         h = self.h
-        if pat.one is not None:                   # one joint slides
-            j = pat.one
-            w = float(qd[j])
-            fj = self._tcp_list[j] if w > 0 else self._mtcn_list[j]
-            tau[j] -= fj
-            acc = pin.aba(locked, ldata, q, qd, tau)
-            tau[j] += fj
-            if not (w * (w + h * float(acc[j])) > 0 or self._free_list[j]):
+        qdl = qd.tolist()
+        fs = [(j, self._tcp_list[j] if qdl[j] > 0 else self._mtcn_list[j]) for j in pat.slide_list]
+        tau_in = tau.copy()
+        for j, fj in fs:
+            tau_in[j] -= fj
+        acc = pin.aba(locked, ldata, q, qd, tau_in)
+        accl = acc.tolist()
+        free = self._free_list
+        for j, _ in fs:
+            w = qdl[j]
+            if not (w * (w + h * accl[j]) > 0 or free[j]):
                 return None
-            f = tau - pin.rnea(model, data, q, qd, acc)
+        f = tau - pin.rnea(model, data, q, qd, acc)
+        for j, fj in fs:
             f[j] = fj
-        else:
-            js = pat.sliding
-            w = qd[js]
-            fs = np.where(w > 0, self.tc_pos[js], self._minus_tc_neg[js])
-            tau_in = tau.copy()
-            tau_in[js] -= fs
-            acc = pin.aba(locked, ldata, q, qd, tau_in)
-            if not ((w * (w + h * acc[js]) > 0) | self._free[js]).all():
-                return None
-            f = tau - pin.rnea(model, data, q, qd, acc)
-            f[js] = fs
         if not self._within_static(f):
             return None
         self.f = f
@@ -194,7 +187,7 @@ class _Pattern:
         self.held = np.flatnonzero(stuck)
         self.sliding = np.flatnonzero(~stuck)
         self.none, self.all = not stuck.any(), bool(stuck.all())
-        self.one = int(self.sliding[0]) if self.sliding.size == 1 else None
+        self.slide_list = self.sliding.tolist()
         self._locked: tuple[pin.Model, pin.Data] | None = None
 
     def locked(self, model: pin.Model, q: np.ndarray) -> tuple[pin.Model, pin.Data]:

@@ -146,15 +146,21 @@ def test_numbers_typed_on_accuracy_are_the_numbers_used(open_page, lab, screensh
     assert clamp_notes(page)[1:] == ["Value clamped v_max = 3000 is outside 20 … 1000 V: set to 1000."]
 
 
+def type_on(open_page, lab, lesson_id: str, name: str, text: str, seed: int):
+    """A fresh page on the lesson, `text` typed at a human pace into the box of slider `name`,
+    and the pause waited for: (page, session, box, the computations posted)."""
+    lesson = LESSONS[lesson_id]
+    page, session, run = open_lesson(open_page, lab, lesson.id)
+    posts = record_posts(session)
+    box = type_slowly(page, lesson.slider(name).label, text, random.Random(seed))
+    taken(page, posts, run)
+    return page, session, box, posts
+
+
 def test_inductance_typed_on_actuated_joint(open_page, lab):
     """L in mH, 0.01 … 50: the first key "0" is below the minimum (it was clamped to 0.01 and
     written into the box while 0.85 mH ran)."""
-    lesson = LESSONS["actuated-joint"]
-    spec = lesson.slider("L")
-    page, session, run = open_lesson(open_page, lab, lesson.id)
-    posts = record_posts(session)
-    box = type_slowly(page, spec.label, "0.85", random.Random(12))
-    taken(page, posts, run)
+    page, session, box, posts = type_on(open_page, lab, "actuated-joint", "L", "0.85", seed=12)
     assert box.input_value() == "0.85"
     assert session.values["L"] == pytest.approx(0.85e-3, rel=1e-12) == posts[0]["L"]
     page.get_by_role("tab", name="Motor diagram").click()
@@ -167,12 +173,7 @@ def test_inductance_typed_on_actuated_joint(open_page, lab):
 def test_gear_ratio_typed_on_effective_inertia(open_page, lab, screenshot_dir):
     """r, 0.005 … 0.1: "0" is below the minimum, and the minimum itself is typed: "0.005" is one
     key away from "0", so it is typing, not the box's own clamping as it is left."""
-    lesson = LESSONS["effective-inertia"]
-    spec = lesson.slider("r")
-    page, session, run = open_lesson(open_page, lab, lesson.id)
-    posts = record_posts(session)
-    box = type_slowly(page, spec.label, "0.005", random.Random(13))
-    taken(page, posts, run)
+    page, session, box, posts = type_on(open_page, lab, "effective-inertia", "r", "0.005", seed=13)
     assert box.input_value() == "0.005"
     assert session.values["r"] == 0.005 == posts[0]["r"]
     page.get_by_role("tab", name="Gear ratio sweep").click()
