@@ -56,10 +56,21 @@ STORAGE_KEY = "armlab.lesson"
 # This one listener on <body> lets a key pressed on a slider reach the slider (React handles it
 # below <body>) but not the camera (on the document, above). Static page code of ours, run
 # once per page; nothing the browser sends is evaluated anywhere.
+# On a focused slider thumb: keys stay with the slider (not viser's shortcuts), and PageUp /
+# PageDown move it by PAGE_STEPS steps (as ARIA sliders do) instead of scrolling the panel: the
+# page key becomes that many arrow keys on the thumb, one per task, which the slider handles itself.
+PAGE_STEPS = 10
 SLIDER_KEYS_GUARD = (
     '<img alt="" src="data:," style="display:none" onerror="if(!window.__armlabKeysGuard){'
     "window.__armlabKeysGuard=1;document.body.addEventListener('keydown',function(e){"
-    "var t=e.target;if(t&amp;&amp;t.closest&amp;&amp;t.closest('[role=slider]'))e.stopPropagation();});}\">")
+    "var t=e.target;if(!(t&amp;&amp;t.closest&amp;&amp;t.closest('[role=slider]')))return;"
+    "e.stopPropagation();"
+    "if((e.key==='PageUp'||e.key==='PageDown')&amp;&amp;e.isTrusted){e.preventDefault();"
+    "var k=e.key==='PageUp'?'ArrowRight':'ArrowLeft';"
+    # one arrow key per task, so that the slider has taken the last one before the next
+    "(function f(n){if(n&lt;=0)return;t.dispatchEvent(new KeyboardEvent('keydown',{key:k,code:k,bubbles:true}));"
+    f"setTimeout(function(){{f(n-1);}},0);}})({PAGE_STEPS});}}"
+    "});}\">")
 STATUS_COMPUTING = "Status: computing…"
 SLOW_SIMULATION_S = 0.15    # a simulation expected to take longer gets the prediction drawn first
 
@@ -413,7 +424,7 @@ class Session:
         lo, hi, step, v0 = (round(v / spec.scale, 12) for v in (spec.min, spec.max, spec.step,
                                                                  self.values.get(spec.name, spec.initial)))
         handle = self.client.gui.add_slider(spec.label, min=lo, max=hi, step=step, initial_value=v0,
-                                            hint=f"{spec.symbol}: {spec.min:g} … {spec.max:g}")
+                                            hint=f"{spec.symbol}: {lo:g} … {hi:g} {spec.unit}".rstrip())
         decimals = box_decimals(lo, hi, step, v0)
         handle.precision = decimals                   # a point can be typed beside an integer step
         self._sliders[spec.name] = handle

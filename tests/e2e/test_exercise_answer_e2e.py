@@ -18,14 +18,16 @@ def test_typed_answer_is_checked_in_the_page(open_page, lab, screenshot_dir):
         run = wait_ready(page, run=run + 1)
     box = page.get_by_label("v at the step [V]")
     box.scroll_into_view_if_needed()
-    assert page.get_by_text("Type your answer in the box v at the step [V]").count() == 1
+    # in the exercise, and in the block above the sliders (the exercise being worked on: this one)
+    assert page.get_by_text("Type your answer in the box v at the step [V]").count() == 2
+    assert page.get_by_text("Exercise 3 of 3").count() == 1
     box.fill("40")                                      # v_max: not what the design assumed
     box.press("Enter")
-    page.get_by_text("Not yet right: your answer v at the step [V] = 40").wait_for(timeout=10_000)
+    page.get_by_text("Not yet right: your answer v at the step [V] = 40").first.wait_for(timeout=10_000)
     box.fill("2400")
     box.press("Enter")
-    page.get_by_text("Right: your answer v at the step [V] = 2400").wait_for(timeout=10_000)
-    assert page.get_by_text("✓ Done.").count() == 1
+    page.get_by_text("Right: your answer v at the step [V] = 2400").first.wait_for(timeout=10_000)
+    assert page.get_by_text("✓ Done.").count() >= 1      # the exercise (and the block above, for this run)
     B.dismiss_notifications(page)
     page.get_by_text("Exercise 3.").scroll_into_view_if_needed()
     page.screenshot(path=str(screenshot_dir / "accuracy-answer-typed.png"))

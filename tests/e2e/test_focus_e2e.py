@@ -3,6 +3,8 @@ lesson, for each exercise in turn (those before it done), the block above the sl
 with its live state, and it is inside the viewport while the exercise's first slider is."""
 from __future__ import annotations
 
+import time
+
 from app.headless import browser as B
 from app.lessons import load_lessons
 
@@ -55,3 +57,29 @@ def test_each_exercise_and_its_state_stay_in_view_beside_its_first_slider(open_p
         if lesson.id == "pid":
             B.dismiss_notifications(page)
             page.screenshot(path=str(screenshot_dir / "pid-exercise-in-view.png"))
+
+
+SCROLL_TOP_JS = """(el) => { let p = el.parentElement;
+  while (p && !(p.scrollHeight > p.clientHeight && getComputedStyle(p).overflowY !== 'visible')) p = p.parentElement;
+  return p ? p.scrollTop : null; }"""
+
+
+def test_page_keys_move_a_focused_slider_and_do_not_scroll_the_panel(open_page, lab):
+    """PageDown / PageUp on a focused thumb: ten steps of the slider (K_p, step 0.5 V/rad on
+    geared-joint), as ARIA sliders do; the panel stays where it was."""
+    lesson = LESSONS["geared-joint"]
+    kp = lesson.slider("Kp")
+    page, run, session = open_default(open_page, lab, lesson.id)
+    thumb = B.slider(page, kp.label)
+    thumb.scroll_into_view_if_needed()
+    thumb.focus()
+    top = thumb.evaluate(SCROLL_TOP_JS)
+    assert top is not None                       # the controls panel scrolls: it could scroll away
+    for key, want in (("PageDown", 15.0), ("PageUp", 20.0)):
+        page.keyboard.press(key)
+        run = wait_ready(page, run=run + 1)
+        t_end = time.monotonic() + 5                # ten arrow keys may reach the server in two messages
+        while session.values["Kp"] != want and time.monotonic() < t_end:
+            time.sleep(0.05)
+        assert B.slider_box(page, kp.label).input_value() == f"{want:g}" and session.values["Kp"] == want, key
+        assert thumb.evaluate(SCROLL_TOP_JS) == top, key

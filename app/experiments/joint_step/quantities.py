@@ -117,7 +117,7 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
     Quantity("peak_voltage", "largest armature voltage |v| of the simulation", "V", "sim", _sim("peak_voltage")),
     Quantity("step_voltage_pred", "voltage K_p θ* the linear loop asks for at the step", "V", "linear",
              lambda a, s: _step_voltage(a)),
-    Quantity("eps_vel", "ε_vel of the course formula on the ramp θ̇₁ = rate (linear model)", "rad", "linear",
+    Quantity("eps_vel", "ε_vel of the course formula on the ramp of slope θ̇₁ (linear model)", "rad", "linear",
              lambda a, s: eps_vel(a)),
     Quantity("reduction_ratio", "(L/R)/(J_eff/B_m): the notes' test L/R ≪ J_m/B_m with the design inertia J_eff", "", "linear",
              lambda a, s: a.actuator.reduction_ratio(a.exp.J_eff)),
