@@ -33,6 +33,8 @@ from app.experiments.registry import get as experiment_type
 from app import figures
 from app.ui import progress as progress_store
 from app.ui import scene
+from app.ui.chrome import SLIDER_KEYS_GUARD, STATUS_COMPUTING, STORAGE_KEY, column_widths, status_done
+from app.ui.inbox import Inbox
 from app.ui.entry import Entry, Taken, box_decimals
 from app.ui.timeline import SETTLE_S
 from app.ui.views import PLOTS, VIEWS, PlotView, View, ViewContext
@@ -41,95 +43,7 @@ log = logging.getLogger("armlab.ui")
 # A student who leaves while their arm is being posed: the last frames go nowhere, as expected.
 warnings.filterwarnings("ignore", message=r"Queued a \w+ on a closed connection", category=UserWarning)
 
-# Column widths [px] by browser width: the main panel (lesson picker, sliders, readout,
-# exercises) on the left, the plots on the right (a chart gets the column minus ~20 px, ≥ 450 px
-# from 1280 px up), the 3D arm in between, as wide as what is left.
-LAYOUTS = ((1800, 400, 640), (1500, 380, 560), (0, 360, 500))   # (from width, left, right)
-
-
-def column_widths(window_width: int) -> tuple[int, int]:
-    return next((left, right) for w, left, right in LAYOUTS if window_width >= w)
-STORAGE_KEY = "armlab.lesson"
-# viser's camera moves on the arrow, Page and WASD keys wherever they are pressed except in a
-# text field (its document-level keydown listener), so arrow keys on a focused slider also
-# turned the 3D view (and kept the software renderer busy for a quarter of a second per press).
-# This one listener on <body> lets a key pressed on a slider reach the slider (React handles it
-# below <body>) but not the camera (on the document, above). Static page code of ours, run
-# once per page; nothing the browser sends is evaluated anywhere.
-# On a focused slider thumb: keys stay with the slider (not viser's shortcuts), and PageUp /
-# PageDown move it by PAGE_STEPS steps (as ARIA sliders do) instead of scrolling the panel: the
-# page key becomes that many arrow keys on the thumb, one per task, which the slider handles itself.
-PAGE_STEPS = 10
-SLIDER_KEYS_GUARD = (
-    '<img alt="" src="data:," style="display:none" onerror="if(!window.__armlabKeysGuard){'
-    "window.__armlabKeysGuard=1;document.body.addEventListener('keydown',function(e){"
-    "var t=e.target;if(!(t&amp;&amp;t.closest&amp;&amp;t.closest('[role=slider]')))return;"
-    "e.stopPropagation();"
-    "if((e.key==='PageUp'||e.key==='PageDown')&amp;&amp;e.isTrusted){e.preventDefault();"
-    "var k=e.key==='PageUp'?'ArrowRight':'ArrowLeft';"
-    # one arrow key per task, so that the slider has taken the last one before the next
-    "(function f(n){if(n&lt;=0)return;t.dispatchEvent(new KeyboardEvent('keydown',{key:k,code:k,bubbles:true}));"
-    f"setTimeout(function(){{f(n-1);}},0);}})({PAGE_STEPS});}}"
-    "});}\">")
-STATUS_COMPUTING = "Status: computing…"
 SLOW_SIMULATION_S = 0.15    # a simulation expected to take longer gets the prediction drawn first
-
-
-def status_done(run: int) -> str:
-    return f"Status: up to date · run {run}"
-
-
-class Inbox:
-    """Latest-value-wins mailbox between the GUI callbacks and the worker: a lock, the newest
-    pending job of each kind, and an Event. A lesson change drops pending slider values."""
-
-    def __init__(self) -> None:
-        self._lock = threading.Lock()
-        self._event = threading.Event()
-        self._lesson: str | None = None
-        self._values: tuple[str, dict[str, float]] | None = None
-        self._closed = False
-        self.dropped = 0                    # slider values replaced before the worker took them
-
-    def post_values(self, lesson_id: str, values: dict[str, float]) -> None:
-        with self._lock:
-            if self._values is not None:
-                self.dropped += 1
-            self._values = (lesson_id, dict(values))
-            self._event.set()
-
-    def post_lesson(self, lesson_id: str) -> None:
-        with self._lock:
-            self._lesson, self._values = lesson_id, None
-            self._event.set()
-
-    def pending(self) -> bool:
-        """True if newer work waits (the running computation is stale)."""
-        return self._event.is_set()
-
-    def take(self) -> tuple[str, Any] | None:
-        """Block until there is a job: ("lesson", id) first, else ("values", (id, values));
-        None once closed."""
-        while True:
-            self._event.wait()
-            with self._lock:
-                if self._closed:
-                    return None
-                if self._lesson is not None:
-                    job, self._lesson = ("lesson", self._lesson), None
-                elif self._values is not None:
-                    job, self._values = ("values", self._values), None
-                else:
-                    job = None
-                if self._lesson is None and self._values is None:
-                    self._event.clear()
-            if job is not None:
-                return job
-
-    def close(self) -> None:
-        with self._lock:
-            self._closed = True
-            self._event.set()
 
 
 class Session:
@@ -157,6 +71,7 @@ class Session:
         self._timers: dict[str, asyncio.TimerHandle] = {}
         self._j_eff_md = None
         self._closed = False
+        self._framed: tuple[scene.ArmScene, tuple] | None = None   # the arm framed, at the view's size then
         self._build_chrome()
         remembered = self._remembered()
         self.inbox.post_lesson(remembered if remembered in lessons else default_lesson)
@@ -521,11 +436,18 @@ class Session:
                 view.cursor(t, send)
 
     def _frame_camera(self, arm: scene.ArmScene) -> None:
+        """Aim the camera at the arm for the 3D view's size. The size the browser reports may be
+        one taken while the panels were still docking: when a later camera message brings another
+        size, the arm is framed again (a student's orbit or zoom keeps the size and is left alone)."""
         cam = self.client.camera
         try:
             w, h, fov = cam.image_width, cam.image_height, cam.fov
         except AssertionError:            # no camera message yet
             w, h, fov = 1280, 800, 0.87
+        first = self._framed is None
+        self._framed = (arm, (w, h))
+        if first:
+            cam.on_update(self.guarded(self._camera_moved))
         log.debug("camera %s x %s, fov %s", w, h, fov)
         if fov > 3.2:                      # degrees, whatever the client sent
             fov = fov * 3.141592653589793 / 180
@@ -534,6 +456,14 @@ class Session:
             w -= docked
         centre, radius = arm.extent()
         scene.frame_camera(cam, centre, radius, fov, max(0.3, w / max(h, 1)))
+
+    def _camera_moved(self, cam) -> None:
+        framed = self._framed
+        if framed is None or self._closed:
+            return
+        arm, size = framed
+        if (cam.image_width, cam.image_height) != size and arm in [getattr(v, "arm", None) for v in self._views]:
+            self._frame_camera(arm)
 
     def _teardown_lesson(self) -> None:
         for view in self._views:          # every thread stops before any element goes …

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from app.experiments.joint_step.designs import symmetric_optimum_of
-from app.ui.session import STORAGE_KEY
+from app.ui.chrome import STORAGE_KEY
 from app.ui.views.pid import SymmetricOptimumView
 
 from .conftest import wait_until

@@ -19,7 +19,7 @@ import pytest
 from app import ROOT
 from app.analysis import linear
 from app.ui.server import LabServer, PortInUse
-from app.ui.session import STORAGE_KEY
+from app.ui.chrome import STORAGE_KEY
 from app.ui.timeline import TIME_LABEL
 from app.ui.views.base import CURSOR_NAME
 

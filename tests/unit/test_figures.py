@@ -20,7 +20,7 @@ from app.page import exercises
 from app import figures
 from app.figures import common as fcommon
 from app.experiments.joint_step import plots
-from app.ui.session import Inbox
+from app.ui.inbox import Inbox
 
 
 @pytest.fixture(scope="module")
