@@ -271,15 +271,18 @@ def wait_ready(page, run: int | None = None, timeout: float = READY_TIMEOUT_S,
                                timeout=connect_timeout * 1000)
     except Exception as e:
         raise ReadyTimeout(f"not connected after {connect_timeout:g} s: {page_state(page)}") from e
-    left = max(0.1, timeout - (time.monotonic() - t0))
     arg = {"minRun": run}
-    try:
-        page.wait_for_function(f"(arg) => ({_STATE_JS})(arg).ready", arg=arg, timeout=left * 1000, polling=50)
-    except Exception as e:
-        raise ReadyTimeout(f"not ready (run ≥ {run}) after {timeout:g} s: {page_state(page, run)}") from e
-    # Let the last chart and the 3D view paint before anyone looks at the pixels.
-    page.evaluate("() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)))")
-    return page_state(page, run)["run"]
+    while True:
+        left = max(0.1, timeout - (time.monotonic() - t0))
+        try:
+            page.wait_for_function(f"(arg) => ({_STATE_JS})(arg).ready", arg=arg, timeout=left * 1000, polling=50)
+        except Exception as e:
+            raise ReadyTimeout(f"not ready (run ≥ {run}) after {timeout:g} s: {page_state(page, run)}") from e
+        # Let the last chart and the 3D view paint before anyone looks at the pixels.
+        page.evaluate("() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)))")
+        shown = page_state(page, run)["run"]
+        if shown is not None:              # else a newer computation started meanwhile: wait for it
+            return shown
 
 
 def status_run(page) -> int | None:

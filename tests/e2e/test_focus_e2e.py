@@ -69,7 +69,7 @@ def test_page_keys_move_a_focused_slider_and_do_not_scroll_the_panel(open_page, 
     geared-joint), as ARIA sliders do; the panel stays where it was."""
     lesson = LESSONS["geared-joint"]
     kp = lesson.slider("Kp")
-    page, run, session = open_default(open_page, lab, lesson.id)
+    page, _, session = open_default(open_page, lab, lesson.id)
     thumb = B.slider(page, kp.label)
     thumb.scroll_into_view_if_needed()
     thumb.focus()
@@ -77,9 +77,12 @@ def test_page_keys_move_a_focused_slider_and_do_not_scroll_the_panel(open_page, 
     assert top is not None                       # the controls panel scrolls: it could scroll away
     for key, want in (("PageDown", 15.0), ("PageUp", 20.0)):
         page.keyboard.press(key)
-        run = wait_ready(page, run=run + 1)
-        t_end = time.monotonic() + 5                # ten arrow keys may reach the server in two messages
-        while session.values["Kp"] != want and time.monotonic() < t_end:
+        # ten arrow keys may reach the server in one message or several, each a computation:
+        # wait until the last one is the run on screen
+        t_end = time.monotonic() + 20
+        while (session.values["Kp"], session.shown_values.get("Kp")) != (want, want) and time.monotonic() < t_end:
             time.sleep(0.05)
+        wait_ready(page)
         assert B.slider_box(page, kp.label).input_value() == f"{want:g}" and session.values["Kp"] == want, key
+        assert session.shown_values["Kp"] == want, key
         assert thumb.evaluate(SCROLL_TOP_JS) == top, key
