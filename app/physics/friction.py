@@ -44,14 +44,12 @@ class DryFriction:
         self.h = h
         n = self.tc_pos.size
         self.active = (self.ts_pos > 0) | (self.ts_neg > 0)
-        self._free = ~self.active                      # joints without dry friction
-        self._minus_tc_neg = -self.tc_neg
         # sign(q̇)·half + mid = T_c+ (q̇ > 0) or −T_c− (q̇ < 0), and 0 for a joint without friction
         self._mid_c, self._half_c = (self.tc_pos - self.tc_neg) / 2, (self.tc_pos + self.tc_neg) / 2
         # the same as plain floats, for the per-joint tests of the fast paths
-        self._tcp_list, self._mtcn_list = self.tc_pos.tolist(), self._minus_tc_neg.tolist()
+        self._tcp_list, self._mtcn_list = self.tc_pos.tolist(), (-self.tc_neg).tolist()
         self._lo_s, self._hi_s = (-self.ts_neg).tolist(), self.ts_pos.tolist()
-        self._free_list = self._free.tolist()
+        self._free_list = (~self.active).tolist()      # joints without dry friction
         self._patterns: dict[bytes, _Pattern] = {}
         self._zero = np.zeros(n)
         self.f = np.zeros(n)                           # the last step's torques (warm start)
@@ -84,8 +82,8 @@ class DryFriction:
 
     def acceleration(self, model: pin.Model, data: pin.Data, q: np.ndarray, qd: np.ndarray,
                      tau: np.ndarray) -> np.ndarray:
-        """The joint accelerations of the step (q̇⁺ = q̇ + h q̈) under the efforts tau (which
-        may be modified) and dry friction; updates which joints stick. A stuck joint's returned
+        """The joint accelerations of the step (q̇⁺ = q̇ + h q̈) under the efforts tau and
+        dry friction; updates which joints stick. A stuck joint's returned
         q̈ is −q̇/h: call pin_stuck on the new state to make its velocity exactly zero.
 
         A guess comes first, checked against the conditions: the same joints stick as before and
@@ -185,9 +183,8 @@ class _Pattern:
     def __init__(self, stuck: np.ndarray) -> None:
         self.stuck = stuck
         self.held = np.flatnonzero(stuck)
-        self.sliding = np.flatnonzero(~stuck)
         self.none, self.all = not stuck.any(), bool(stuck.all())
-        self.slide_list = self.sliding.tolist()
+        self.slide_list = np.flatnonzero(~stuck).tolist()
         self._locked: tuple[pin.Model, pin.Data] | None = None
 
     def locked(self, model: pin.Model, q: np.ndarray) -> tuple[pin.Model, pin.Data]:
