@@ -2,8 +2,11 @@
 forward kinematics (a few µs); a translucent ghost of the same arm (the reference pose q*(t));
 the end effector's path. The replay clock that poses them is in app.ui.timeline.
 
-Posing sets each link frame's position/orientation directly (two small messages per link that
-moved), instead of re-running a URDF loader's kinematics per frame.
+The link frames nest as the links do (/armlab/arm/base_link/link1/link2/…): each carries its
+pose relative to its parent link, so a joint that turns changes one orientation — the links
+beyond it follow in the browser. Posing sends only the local positions/orientations that
+changed: one small message per frame for a one-joint step (it was two per link that moved, ten
+for the PUMA shoulder, each 30–80 µs of the server's one event loop).
 
 What the browser pays: every scene message makes viser's client render the 3D view continuously
 for the next 250 ms, and in software GL (SwiftShader, no GPU) one frame of the PUMA costs
@@ -28,8 +31,10 @@ TRACE_POINTS = 300           # the end effector's path is thinned to about this 
 TRACE_RGB = (232, 89, 12)    # the simulated path (solid) …
 TRACE_REF_RGB = (150, 185, 240)  # … and the reference's (lighter, dashed: every other segment)
 TRACE_PX = 3.0               # line thickness, screen pixels
-_MOVED = 5e-4              # a link is re-sent when an entry of its pose (m, or rotation) changed
-                           # by more: 0.5 mm, well under a pixel at the zoom that frames an arm
+_MOVED = 5e-4              # a link's local position is re-sent when it changed by more (m) …
+_TURNED = 1e-4             # … its local orientation when an entry of its rotation did: the errors
+                           # add up along the chain, ≤ 0.1 mm a metre of arm a link, well under a
+                           # pixel at the zoom that frames an arm
 
 
 def _wxyz(R: np.ndarray) -> np.ndarray:
@@ -80,15 +85,23 @@ class ArmScene:
             self._handles.append(scene.add_light_hemisphere(f"{root}-fill", sky_color=(255, 255, 255),
                                                             ground_color=(120, 120, 130), intensity=1.6))
         self._frames: dict[str, object] = {}
-        self._last: dict[str, np.ndarray] = {}
+        self._last: dict[str, np.ndarray] = {}          # world pose of each link, as last posed
+        self._sent: dict[str, tuple[np.ndarray, np.ndarray]] = {}   # local (position, rotation) sent
         q = robot.q_home()
         poses = robot.fk(q)
-        for link, T in poses:
-            self._frames[link] = scene.add_frame(f"{root}/{link}", show_axes=False, position=T[:3, 3],
-                                                 wxyz=_wxyz(T[:3, :3]))
+        self.parent = link_parents(robot, [link for link, _ in poses])
+        self._path: dict[str, str] = {}
+        world = dict(poses)
+        for link, T in poses:                          # URDF order: a parent before its children
+            up = self.parent[link]
+            self._path[link] = f"{self._path[up] if up else root}/{link}"
+            local = T if up is None else np.linalg.inv(world[up]) @ T
+            self._frames[link] = scene.add_frame(self._path[link], show_axes=False, position=local[:3, 3],
+                                                 wxyz=_wxyz(local[:3, :3]))
+            self._sent[link] = (local[:3, 3].copy(), local[:3, :3].copy())
             self._last[link] = T.copy()
         for i, v in enumerate(robot.visuals):
-            name = f"{root}/{v.link}/shape{i}"
+            name = f"{self._path[v.link]}/shape{i}"
             pos, wxyz = v.origin[:3, 3], _wxyz(v.origin[:3, :3])
             if ghost:
                 kw = dict(position=pos, wxyz=wxyz, color=GHOST_RGB, opacity=GHOST_OPACITY,
@@ -128,28 +141,53 @@ class ArmScene:
         a = joint_in_link.rotation @ np.asarray(axis)
         radii = [v.size[0] for v in self.robot.visuals if v.link == child.name and v.shape != "box"]
         radius = 1.35 * max(radii, default=0.08)
-        h = scene.add_cylinder(f"{self.root}/{child.name}/joint_ring", radius=radius, height=0.5 * radius,
+        h = scene.add_cylinder(f"{self._path[child.name]}/joint_ring", radius=radius, height=0.5 * radius,
                                color=(232, 89, 12), opacity=0.55, position=joint_in_link.translation,
                                wxyz=_z_to(a / np.linalg.norm(a)), cast_shadow=False, receive_shadow=False)
         self._handles.append(h)
 
+    def path(self, link: str) -> str:
+        """The scene name of a link's frame."""
+        return self._path[link]
+
     def show(self, q: np.ndarray) -> int:
-        """Pose the links for q; returns how many link frames were sent (those that moved)."""
-        sent = 0
-        for link, T in self.robot.fk(q):
-            last = self._last[link]
-            if np.max(np.abs(T - last)) <= _MOVED:
-                continue
+        """Pose the links for q; returns how many messages were sent."""
+        changes = self.changes(q)
+        apply(changes)
+        return len(changes)
+
+    def changes(self, q: np.ndarray) -> list[tuple[object, str, np.ndarray]]:
+        """What posing the links for q sends: (frame, "position" | "wxyz", value) for each local
+        position or orientation that changed by more than _MOVED, _TURNED (taken as sent)."""
+        out = []
+        world = dict(self.robot.fk(q))
+        for link, T in world.items():
+            up = self.parent[link]
+            local = T if up is None else np.linalg.inv(world[up]) @ T
+            p, R = self._sent[link]
             frame = self._frames[link]
-            frame.position = T[:3, 3]
-            frame.wxyz = _wxyz(T[:3, :3])
-            self._last[link] = T.copy()
-            sent += 1
-        return sent
+            if np.max(np.abs(local[:3, 3] - p)) > _MOVED:
+                p = local[:3, 3].copy()
+                out.append((frame, "position", p))
+            if np.max(np.abs(local[:3, :3] - R)) > _TURNED:
+                R = local[:3, :3].copy()
+                out.append((frame, "wxyz", _wxyz(R)))
+            self._sent[link] = (p, R)
+            self._last[link] = T
+        return out
+
+    def sent_pose(self, link: str) -> np.ndarray:
+        """The world pose (4×4) of a link as the browser composes it from the local poses sent
+        (for tests: what the student sees)."""
+        p, R = self._sent[link]
+        local = np.eye(4)
+        local[:3, :3], local[:3, 3] = R, p
+        up = self.parent[link]
+        return local if up is None else self.sent_pose(up) @ local
 
     def frame_position(self, link: str) -> np.ndarray:
         """The world position of a link's frame as last sent (for tests)."""
-        return self._last[link][:3, 3].copy()
+        return self.sent_pose(link)[:3, 3].copy()
 
     def extent(self) -> tuple[np.ndarray, float]:
         """(centre, radius) of a sphere around every shape at the current pose, for the camera
@@ -180,6 +218,26 @@ class ArmScene:
                 pass
         self._handles.clear()
         self._frames.clear()
+
+
+def apply(changes: list[tuple[object, str, object]]) -> None:
+    """Send (handle, property, value) changes, in order."""
+    for handle, prop, value in changes:
+        setattr(handle, prop, value)
+
+
+def link_parents(robot: Robot, links: list[str]) -> dict[str, str | None]:
+    """Each link's nearest ancestor among `links` in the kinematic tree (None: under the world)."""
+    model = robot.model
+    parents: dict[str, str | None] = {}
+    for link in links:
+        fid, up = model.getFrameId(link, pin.BODY), None
+        while fid != 0 and up is None:                 # frame 0 is the universe
+            fid = model.frames[fid].parentFrame
+            f = model.frames[fid]
+            up = f.name if f.type == pin.BODY and f.name in links else None
+        parents[link] = up
+    return parents
 
 
 def frame_camera(camera, centre: np.ndarray, radius: float, fov: float, aspect: float) -> None:

@@ -3,10 +3,12 @@
 A Replay thread plays the last simulation on an ArmScene (and the reference pose q*(t) on its
 ghost) at REPLAY_FPS poses a second, through a Clock: run time = position + speed · (wall time
 since the anchor), clamped to the run's duration T. A new simulation plays as before the
-timeline existed: rest at the start, play, rest at the end, REPLAYS times, then it pauses at the
-end (an idle tab costs nothing). The student can pause, play from where the arm is (from the
-start once it is at the end), choose the speed (×0.1 … ×1) and scrub the time slider, which
-pauses the replay and poses the arm (and ghost) at that time.
+timeline existed: rest at the start, play, rest at the end, and again, for as long as the page
+is open and the student works in it: after IDLE_S without a move of theirs (a slider, a control)
+it pauses at the end pose — a replay costs the server's one event loop a few % of a core per
+student (bench/replay.py), an idle tab nothing. The student can pause, play from where the arm
+is (from the start once it is at the end; it loops on from there), choose the speed (×0.1 … ×1)
+and scrub the time slider, which pauses the replay and poses the arm (and ghost) at that time.
 
 The time the arm shows goes to `on_time(t, send)` (the session forwards it to the plots' time
 cursors). A plotly figure travels whole, so the cursor is throttled: at most once per
@@ -23,6 +25,7 @@ from typing import Callable, ContextManager
 
 import numpy as np
 
+from app.ui import scene
 from app.ui.scene import ArmScene
 
 log = logging.getLogger("armlab.ui")
@@ -31,7 +34,7 @@ REPLAY_FPS = 40.0          # pose updates per second during a replay (≥ 30 ask
 HOLD_START_S = 0.6         # the arm rests at the start pose before each automatic replay …
 HOLD_END_S = 1.2           # … and at the end pose after it
 LABEL_EVERY = 4            # the clock label and the time slider change at REPLAY_FPS / 4
-REPLAYS = 8                # then it pauses at the end pose (an idle tab costs nothing)
+IDLE_S = 300.0             # the replay loops until the student has not moved anything for this long
 FIRST_FRAME_DELAY_S = 0.05 # the first pose of a replay waits this long (> viser's 1/60 s batch)
 # A cursor re-send is the whole figure. Measured (the lessons' time plots, after their first
 # run): 7–55 kB of JSON, 0.1–0.4 ms median to encode and queue on the server; ~25 ms (max ~35)
@@ -44,6 +47,8 @@ SCRUB_PERIOD_S = 0.1       # while the time slider is dragged: ≤ 10 a second, 
 # go, the session waits until the replay's last GUI update, and the views' last redraw, are this old.
 SETTLE_S = 0.25
 SPEEDS = {"×0.1": 0.1, "×0.25": 0.25, "×0.5": 0.5, "×1": 1.0}
+MAGNIFY_LABEL = "Magnify"
+MAGNIFY = {"auto": None, "×1 (true)": 1, "×5": 5, "×10": 10, "×20": 20, "×50": 50, "×100": 100}   # None: app.ui.views.core.magnification
 TIME_LABEL = "Time [s]"
 TIME_STEP_S = 0.01
 PLAY_LABEL, PAUSE_LABEL = "Play", "Pause"          # with viser's icons (⏸ has no glyph in the page's font)
@@ -149,24 +154,36 @@ class Controls:
         with self.folder:
             self.button = gui.add_button(PAUSE_LABEL, icon=PAUSE_ICON, hint="Play / pause the replay of the motion")
             self.speed = gui.add_dropdown("Speed", options=tuple(SPEEDS), initial_value="×1")
+            self.magnify = gui.add_dropdown(MAGNIFY_LABEL, options=tuple(MAGNIFY), initial_value="auto",
+                                            hint="Show the joints' motion from the start pose multiplied "
+                                                 "(auto: a motion of a few degrees is shown larger, "
+                                                 "and the label over the arm says by how much)")
             self.slider = gui.add_slider(TIME_LABEL, min=0.0, max=_step_up(duration), step=TIME_STEP_S,
                                          initial_value=0.0, hint="Scrub the motion (pauses the replay)")
         self._playing = True
 
     def bind(self, replay: "Replay") -> None:
-        def guarded(fn):
-            def cb(event) -> None:
-                if getattr(event, "client", None) is None:     # the server set it: not a student
-                    return
-                try:
-                    fn()
-                except Exception:  # a control must never take the page down
-                    log.exception("timeline control")
-            return cb
+        self._replay = replay
+        self.button.on_click(self.guarded(replay.toggle))
+        self.speed.on_update(self.guarded(lambda: replay.set_speed(SPEEDS.get(self.speed.value, 1.0))))
+        self.slider.on_update(self.guarded(lambda: replay.scrub(float(self.slider.value))))
 
-        self.button.on_click(guarded(replay.toggle))
-        self.speed.on_update(guarded(lambda: replay.set_speed(SPEEDS.get(self.speed.value, 1.0))))
-        self.slider.on_update(guarded(lambda: replay.scrub(float(self.slider.value))))
+    def guarded(self, fn: Callable[[], None]) -> Callable:
+        """A control's callback: the student's moves only (the loop goes on IDLE_S from each),
+        and an error is logged, never raised into the page."""
+        def cb(event) -> None:
+            if getattr(event, "client", None) is None:     # the server set it: not a student
+                return
+            try:
+                self._replay.active()
+                fn()
+            except Exception:  # a control must never take the page down
+                log.exception("timeline control")
+        return cb
+
+    @property
+    def magnification(self) -> int | None:
+        return MAGNIFY.get(self.magnify.value)
 
     def set_playing(self, playing: bool) -> bool:
         if playing == self._playing:
@@ -183,12 +200,10 @@ class Controls:
                 self.slider.value = 0.0
             self.slider.max = top
 
-    def set_time(self, t: float) -> bool:
+    def time_change(self, t: float) -> tuple[object, str, float] | None:
+        """The time slider's change to show run time t (None: it shows it already)."""
         v = round(round(t / TIME_STEP_S) * TIME_STEP_S, 6)
-        if self.slider.value == v:
-            return False
-        self.slider.value = v
-        return True
+        return None if self.slider.value == v else (self.slider, "value", v)
 
     def remove(self) -> None:
         self.folder.remove()
@@ -226,8 +241,9 @@ class Replay:
         self._wake = threading.Event()
         self._track: Track | None = None
         self.clock = Clock()
-        self.mode = "idle"              # "auto" (the automatic replays), "play" (the student's), "idle"
-        self._phase, self._deadline, self._cycle = "", 0.0, 0
+        self.mode = "idle"              # "auto" (looping), "idle" (paused)
+        self._phase, self._deadline = "", 0.0
+        self._idle_at = 0.0             # the loop pauses at the first end of a run after this (now())
         self._next_frame, self._n = 0.0, 0
         self._redraw = False            # idle: show the clock's position once (scrub, pause)
         self._scrubbed = False
@@ -252,11 +268,22 @@ class Replay:
             self.clock.duration = float(self._track.t[-1])
             self.clock.pause(self._now())
             self.clock.seek(0.0, self._now())
-            self.mode, self._phase, self._cycle = "auto", "delay", 0
+            self.mode, self._phase = "auto", "delay"
             self._deadline = self._now() + FIRST_FRAME_DELAY_S
+            self._idle_at = self._now() + IDLE_S
             self._set_playing(True)
             if self.controls is not None:
                 self.controls.set_duration(self.clock.duration)
+            self._wake.set()
+
+    def retrack(self, Q: np.ndarray, Q_ref: np.ndarray | None, label: Callable[[int], str] | None) -> None:
+        """The same run shown otherwise (e.g. magnified): new poses, the clock and mode kept."""
+        with self._lock:
+            if self._track is None:
+                return
+            self._track = Track(self._track.t, np.asarray(Q), None if Q_ref is None else np.asarray(Q_ref), label)
+            if self.mode == "idle":
+                self._redraw, self._scrubbed = True, False
             self._wake.set()
 
     def rewind(self) -> None:
@@ -293,17 +320,23 @@ class Replay:
             self._wake.set()
 
     def resume(self) -> None:
-        """Play from where the arm is (from the start when it is at the end), once, then pause."""
+        """Play from where the arm is (from the start when it is at the end), and loop on."""
         with self._lock:
             if self._track is None:
                 return
             now = self._now()
             start = 0.0 if self.clock.at_end(now) else self.clock.at(now)
             self.clock.start(now, start)
-            self.mode, self._redraw = "play", False
+            self.mode, self._phase, self._redraw = "auto", "run", False
             self._next_frame, self._n = now, 0
+            self._idle_at = now + IDLE_S
             self._set_playing(True)
             self._wake.set()
+
+    def active(self) -> None:
+        """The student moved something: the loop goes on for IDLE_S from now."""
+        with self._lock:
+            self._idle_at = self._now() + IDLE_S
 
     def toggle(self) -> None:
         with self._lock:
@@ -360,18 +393,14 @@ class Replay:
                 self._show(self.clock.position, gap=SCRUB_PERIOD_S if self._scrubbed else 0.0,
                            move_slider=not self._scrubbed)
             return None
-        if self.mode == "play":
-            return self._run_frame(now, then_pause=True)
-        # the automatic replays: [start pose, HOLD_START_S] run [end pose, HOLD_END_S] × REPLAYS
+        # the loop: [start pose, HOLD_START_S] run [end pose, HOLD_END_S], until IDLE_S idle
         if self._phase != "run" and now < self._deadline:
             return self._deadline - now
         if self._phase in ("delay", "hold_end"):
-            if self._phase == "hold_end":
-                self._cycle += 1
-                if self._cycle >= REPLAYS:
-                    self.mode = "idle"
-                    self._set_playing(False)
-                    return None
+            if self._phase == "hold_end" and now >= self._idle_at:
+                self.mode = "idle"
+                self._set_playing(False)
+                return None
             self.clock.seek(0.0, now)
             self._show(0.0, gap=0.0)
             self._phase, self._deadline = "hold_start", now + HOLD_START_S
@@ -379,22 +408,19 @@ class Replay:
         if self._phase == "hold_start":
             self.clock.start(now, 0.0)
             self._phase, self._next_frame, self._n = "run", now, 0
-        wait = self._run_frame(now, then_pause=False)
+        wait = self._run_frame(now)
         if self.clock.playing:
             return wait
         self._phase, self._deadline = "hold_end", now + HOLD_END_S
         return HOLD_END_S
 
-    def _run_frame(self, now: float, then_pause: bool) -> float | None:
+    def _run_frame(self, now: float) -> float | None:
         pos = self.clock.at(now)
         last = pos >= self.clock.duration
         self._show(pos, gap=0.0 if last else CURSOR_PERIOD_S, with_label=last or self._n % LABEL_EVERY == 0)
         self._n += 1
         if last:
             self.clock.pause(now)
-            if then_pause:
-                self.mode = "idle"
-                self._set_playing(False)
             return None
         period = 1.0 / REPLAY_FPS
         self._next_frame += period
@@ -405,17 +431,27 @@ class Replay:
     def _show(self, position: float, gap: float, with_label: bool = True, move_slider: bool = True) -> None:
         tr = self._track
         i = self.index_at(position)
-        with self._atomic():
-            self.arm.show(tr.Q[i])
-            if self.ghost is not None and tr.Q_ref is not None:
-                self.ghost.show(tr.Q_ref[i])
-            if tr.label is not None and with_label and self.arm.label is not None:
-                self.arm.label.text = tr.label(i)
+        changes = self.arm.changes(tr.Q[i])
+        if self.ghost is not None and tr.Q_ref is not None:
+            changes += self.ghost.changes(tr.Q_ref[i])
+        if tr.label is not None and with_label and self.arm.label is not None:
+            text = tr.label(i)
+            if text != self.arm.label.text:
+                changes.append((self.arm.label, "text", text))
+        slider = self.controls.time_change(position) if self.controls is not None and with_label and move_slider else None
+        if slider is not None:
+            changes.append(slider)
+        # each message sent from this thread wakes viser's event loop, and so does the end of an
+        # atomic block: a frame of one change goes alone, a frame with none sends nothing
+        if len(changes) > 1:
+            with self._atomic():
+                scene.apply(changes)
+        else:
+            scene.apply(changes)
+        if slider is not None:
+            self.gui_sent_at = self._now()
         self.frames += 1
         self.shown = (position, i)
-        if self.controls is not None and with_label and move_slider:
-            if self.controls.set_time(position):
-                self.gui_sent_at = self._now()
         self.cursor.offer(float(tr.t[i]), gap)
 
     def _send_time(self, t: float) -> None:

@@ -11,6 +11,7 @@ import pytest
 
 from app.headless import browser as B
 from app.lessons import load_lessons
+from app.ui import scene
 from app.ui.timeline import PAUSE_LABEL, PLAY_LABEL, TIME_LABEL, TIME_STEP_S
 from app.ui.views.base import CURSOR_NAME
 
@@ -106,9 +107,9 @@ def test_scrubbing_moves_arm_ghost_and_cursor(open_page, lab, screenshot_dir):
     q, q_ref = replay._track.Q, replay._track.Q_ref
     for i, arm, ghost in ((i1, arm1, ghost1), (i2, arm2, ghost2)):
         for link, T in robot.fk(q[i]):
-            assert np.abs(arm[link] - T[:3, 3]).max() <= 5e-4 + 1e-12, link
+            assert np.abs(arm[link] - T[:3, 3]).max() <= 6 * scene._TURNED + scene._MOVED, link
         for link, T in robot.fk(q_ref[i]):
-            assert np.abs(ghost[link] - T[:3, 3]).max() <= 5e-4 + 1e-12, link
+            assert np.abs(ghost[link] - T[:3, 3]).max() <= 6 * scene._TURNED + scene._MOVED, link
     # (b) the cursor moved with it, on x and x2
     assert sorted(s[0] for s in c1) == ["x", "x2"]
     assert all(s[1] == s[2] == pytest.approx(t1) for s in c1) and all(s[1] == pytest.approx(t2) for s in c2)
@@ -144,6 +145,6 @@ def test_scrubbing_moves_arm_ghost_and_cursor(open_page, lab, screenshot_dir):
 
     # Play resumes from the scrubbed time
     page.get_by_role("button", name=PLAY_LABEL).click()
-    _wait(lambda: replay.mode == "play" and replay.shown[0] > t2 + 0.05, what="play from the scrubbed time")
+    _wait(lambda: replay.mode == "auto" and replay.shown[0] > t2 + 0.05, what="play from the scrubbed time")
     assert session.errors == 0 and B.status_run(page) == run
     replay.pause()

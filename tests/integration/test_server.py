@@ -216,13 +216,14 @@ def test_disconnect_frees_the_session(connect, lab):
 
 
 def test_replay_sends_at_least_30_poses_a_second(connect):
-    """While the arm moves, its links are posed at least 30 times a second (a link at rest is
-    not re-sent: app/ui/scene.py _MOVED): count the best half second of the first replay."""
+    """While the arm moves, its links are posed at least 30 times a second (a link frame's local
+    pose is re-sent only when it changed: app/ui/scene.py): count the best half second of the
+    first replay."""
     a, sa = connect()
     a.set_slider("θ* step", 40.0)          # the biggest step: the forearm swings ~0.4 rad
     a.wait_status(2)
     time.sleep(2.5)
-    times = sorted(t for t, name in a.state.poses if name.endswith("/link6"))
+    times = sorted({t for t, name in a.state.poses if name.startswith("/armlab/arm/")})
     best = max(sum(1 for u in times if t <= u < t + 0.5) for t in times)
     assert best >= 15, f"{best} poses in the best half second"
 

@@ -11,15 +11,14 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from app import figures
 from app.experiments import joint_step
 from app.lessons import load_lessons
 from app.physics.robot import load_robot
 from app.ui import scene, timeline
 from app.ui.timeline import (CURSOR_PERIOD_S, FIRST_FRAME_DELAY_S, HOLD_END_S, HOLD_START_S, REPLAY_FPS,
-                             REPLAYS, SCRUB_PERIOD_S, Clock, Controls, Replay, Throttle)
+                             IDLE_S, SCRUB_PERIOD_S, Clock, Controls, Replay, Throttle)
 from app.ui.views.base import CURSOR_NAME, PlotView, ViewContext, with_cursor
-from app.ui.views.core import ArmView, BodeView, StepResponseView, arm_label
+from app.ui.views.core import ArmView, BodeView, StepResponseView, arm_label, magnification
 
 
 # --- fakes -------------------------------------------------------------------------------------
@@ -119,16 +118,38 @@ def run_for(r: Replay, clock: FakeTime, seconds: float) -> None:
         clock.t += max(wait, 1e-9)
 
 
+def _pose(h: Handle) -> np.ndarray:
+    T = np.eye(4)
+    w, x, y, z = np.asarray(h.wxyz, dtype=float)
+    T[:3, :3] = pin.Quaternion(w, x, y, z).toRotationMatrix()
+    T[:3, 3] = np.asarray(h.position, dtype=float)
+    return T
+
+
 def link_positions(sc: Recorder, root: str, puma) -> dict[str, np.ndarray]:
-    return {link: np.asarray(sc.named(f"{root}/{link}").position, dtype=float) for link, _ in puma.fk(puma.q_home())}
+    """Each link's world position as the browser composes it: the frames sent under `root`
+    nest by name (root/base_link/link1/…), each one's pose relative to the frame it is in."""
+    frames = {h.args[0]: h for h in sc.added if h.kind == "add_frame" and not h.removed
+              and h.args[0].startswith(root + "/")}
+    out = {}
+    for name in frames:
+        parts = name[len(root) + 1:].split("/")
+        T = np.eye(4)
+        for k in range(1, len(parts) + 1):
+            T = T @ _pose(frames[root + "/" + "/".join(parts[:k])])
+        out[parts[-1]] = T[:3, 3]
+    assert set(out) == {link for link, _ in puma.fk(puma.q_home())}
+    return out
 
 
 def assert_posed(sc, root, puma, q) -> None:
     want = {link: T[:3, 3] for link, T in puma.fk(q)}
     got = link_positions(sc, root, puma)
     for link in want:
-        # a link is re-sent when it moved by more than scene._MOVED: within that of the truth
-        assert np.abs(got[link] - want[link]).max() <= scene._MOVED + 1e-12, link
+        # a link's local pose is re-sent when it changed by more than scene._MOVED (position)
+        # or scene._TURNED (rotation entries): along the PUMA's chain (≤ 6 links, ≤ 1 m) the
+        # error in the world stays under 6·_TURNED·1 m + _MOVED
+        assert np.abs(got[link] - want[link]).max() <= 6 * scene._TURNED + scene._MOVED, link
 
 
 # --- the clock --------------------------------------------------------------------------------
@@ -167,7 +188,7 @@ def test_throttle_sends_at_most_once_per_gap_and_never_loses_the_last_value():
 
 
 # --- the replay -------------------------------------------------------------------------------
-def test_a_new_run_plays_rests_and_pauses_after_its_replays(puma, motion):
+def test_a_new_run_loops_until_the_student_is_idle_then_pauses(puma, motion):
     t, Q, Q_ref = motion
     r, sc, clock = make_replay(puma)
     r.play(t, Q, Q_ref=Q_ref)
@@ -182,14 +203,39 @@ def test_a_new_run_plays_rests_and_pauses_after_its_replays(puma, motion):
     assert_posed(sc, "/armlab/arm", puma, Q[i])
     assert_posed(sc, "/armlab/ghost", puma, Q_ref[i])
     cycle = HOLD_START_S + t[-1] + HOLD_END_S
-    run_for(r, clock, REPLAYS * cycle)
-    assert r.mode == "idle" and r.shown == (t[-1], len(t) - 1)
+    f0 = r.frames
+    run_for(r, clock, 10 * cycle)                                   # it loops on …
+    assert r.mode == "auto"
+    per_cycle = (r.frames - f0) / 10
+    assert per_cycle == pytest.approx(2 + t[-1] * REPLAY_FPS, abs=3)   # start pose, 40 poses/s, end pose
+    run_for(r, clock, IDLE_S / 2)
+    r.active()                                                      # the student moved a slider
+    run_for(r, clock, IDLE_S - cycle)                               # … for IDLE_S after their last move
+    assert r.mode == "auto"
+    run_for(r, clock, 2 * cycle)
+    assert r.mode == "idle" and r.shown == (t[-1], len(t) - 1)      # paused at the end pose
     frames = r.frames
     assert r.tick() is None                                        # nothing left to do …
     run_for(r, clock, 30.0)
     assert r.frames == frames                                      # … and nothing sent: an idle tab is free
-    per_cycle = frames / REPLAYS
-    assert per_cycle == pytest.approx(2 + t[-1] * REPLAY_FPS, abs=3)   # start pose, 40 poses/s, end pose
+
+
+def test_a_pose_sends_only_the_joints_that_turned(puma):
+    """The link frames nest: a one-joint motion changes one local orientation; the links beyond
+    it follow in the browser (link_positions composes them as the browser does)."""
+    sc = Recorder()
+    arm = scene.ArmScene(sc, puma, 1)
+    q = puma.q_home()
+    assert arm.changes(q) == []
+    q2 = q.copy()
+    q2[1] += 0.2
+    changes = arm.changes(q2)
+    assert [(h.args[0], prop) for h, prop, _ in changes] == [(arm.path("link2"), "wxyz")]
+    scene.apply(changes)
+    assert_posed(sc, "/armlab/arm", puma, q2)
+    assert arm.changes(q2) == []                                    # at rest: nothing more
+    q3 = q2 + np.linspace(0.1, 0.6, 6)
+    assert len(arm.changes(q3)) == 6                               # every joint turned: one each
 
 
 def test_scrub_poses_arm_and_ghost_at_that_time_and_pauses(puma, motion):
@@ -229,13 +275,17 @@ def test_play_resumes_from_the_scrubbed_time_at_the_chosen_speed(puma, motion):
     r.set_speed(1.0)
     run_for(r, clock, 0.3)
     assert r.shown[0] == pytest.approx(0.8, abs=1.0 / REPLAY_FPS + 1e-9)
-    run_for(r, clock, 1.0)                                         # plays once to the end, then pauses
-    assert r.mode == "idle" and r.shown[0] == t[-1]
-    r.resume()                                                     # at the end: from the start
-    run_for(r, clock, 0.1)
+    run_for(r, clock, 0.2 + HOLD_END_S / 2)                         # to the end, resting there …
+    assert r.mode == "auto" and r.shown[0] == t[-1]
+    run_for(r, clock, HOLD_END_S / 2 + HOLD_START_S + 0.1)          # … then it loops on from the start
     assert r.shown[0] == pytest.approx(0.1, abs=1.0 / REPLAY_FPS + 1e-9)
     r.toggle()
     assert r.mode == "idle"
+    run_for(r, clock, 1.0)
+    r.scrub(t[-1])
+    r.resume()                                                     # at the end: from the start
+    run_for(r, clock, 0.1)
+    assert r.shown[0] == pytest.approx(0.1, abs=1.0 / REPLAY_FPS + 1e-9)
 
 
 def test_the_cursor_is_throttled_while_playing_and_sent_at_once_on_scrub_and_pause(puma, motion):
@@ -304,7 +354,7 @@ def test_controls_drive_the_replay_and_ignore_values_the_server_sets(puma, motio
     controls.speed.callbacks[0](Event(client=object()))
     assert r.clock.speed == 0.25
     controls.button.callbacks[0](Event(client=object()))           # ▶ Play
-    assert r.mode == "play" and controls.button.label == timeline.PAUSE_LABEL
+    assert r.mode == "auto" and controls.button.label == timeline.PAUSE_LABEL
     run_for(r, clock, 0.4)
     assert r.shown[0] == pytest.approx(0.72, abs=0.25 / REPLAY_FPS + 1e-9)
 
@@ -437,6 +487,18 @@ def test_arm_label_uses_theta_only_when_the_simulation_has_it():
     assert arm_label(Geared(), 1)(1) == "t = 0.25 s · θ − θ*(0⁻) = 0.125 rad motor, 0.07° link"
 
 
+def test_auto_magnification_shows_a_small_motion_at_most_15_degrees_and_a_large_one_true():
+    Q = np.zeros((5, 2))
+    Q[:, 1] = np.radians([0, 0.5, 1.0, 0.8, 0.9])              # 1° at most
+    assert magnification(Q, None) == 10                          # ×20 would show 20° > 15°
+    Q[:, 1] /= 4                                                 # 0.25°: ×50 shows 12.5°, ×100 25°
+    assert magnification(Q, None) == 50
+    Q[:, 1] = np.radians([0, 2.0, 4.0, 3.0, 3.5])                # 4° ≥ 3°: true size
+    assert magnification(Q, None) == 1
+    assert magnification(np.zeros((3, 2)), None) == 1            # no motion at all
+    assert magnification(Q, 100) == 100                          # the student's choice wins
+
+
 def test_arm_view_with_fake_client_traces_and_ghosts_a_real_run():
     le = load_lessons()["geared-joint"]
     client = _Client()
@@ -452,8 +514,22 @@ def test_arm_view_with_fake_client_traces_and_ghosts_a_real_run():
         view.simulated(a, s)
         robot = load_robot(le.robot)
         idx = scene.thinned(len(s.q))
-        np.testing.assert_allclose(view.trace.points, [robot.ee_position(s.q[i]) for i in idx], atol=1e-12)
+        # the shoulder turns about a degree: auto shows it magnified — arm, ghost and path alike
+        excursion = np.max(np.abs(s.q - s.q[0]))
+        assert np.degrees(excursion) < 3
+        k = magnification(s.q, None)
+        assert k > 1 and 6 <= np.degrees(k * excursion) <= 15   # factors ≤ 2.5 apart
+        shown = s.q[0] + k * (s.q - s.q[0])
+        np.testing.assert_allclose(view.trace.points, [robot.ee_position(shown[i]) for i in idx], atol=1e-12)
+        np.testing.assert_allclose(view.replay._track.Q, shown, atol=1e-12)
+        assert view.replay._track.label(len(s.t) - 1).endswith(f"\nmotion shown ×{k} (the label's values are true)")
         assert view.controls.slider.max == pytest.approx(s.t[-1])
         assert client.gui.named("Motion").kind == "add_folder"
+        # the student asks for the true size: the same run, the clock kept
+        view.controls.magnify.value = "×1 (true)"
+        view.controls.magnify.callbacks[0](Event(client=object()))
+        np.testing.assert_allclose(view.trace.points, [robot.ee_position(s.q[i]) for i in idx], atol=1e-12)
+        np.testing.assert_allclose(view.replay._track.Q, s.q, atol=0)
+        assert "shown ×" not in view.replay._track.label(1)
     finally:
         view.close()

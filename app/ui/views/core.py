@@ -2,6 +2,7 @@
 and the exercises."""
 from __future__ import annotations
 
+import threading
 from typing import Callable
 
 import numpy as np
@@ -70,6 +71,27 @@ def arm_label(s, joint: int | None = None) -> Callable[[int], str]:
     return lambda i: f"t = {t[i]:.2f} s · θ − θ*(0⁻) = {theta[i]:.3f} rad motor, {link_deg[i]:.2f}° link"
 
 
+MAGNIFY_BELOW = np.radians(3.0)    # auto: a motion whose largest joint excursion is smaller …
+MAGNIFY_TO = np.radians(15.0)      # … is shown about this large (by one of timeline.MAGNIFY's factors)
+
+
+def magnification(Q: np.ndarray, choice: int | None) -> int:
+    """The factor the 3D view multiplies the joints' motion from the start pose by: the choice,
+    or (auto, None) the largest of MAGNIFY's factors that shows a motion of less than
+    MAGNIFY_BELOW as at most MAGNIFY_TO (1 for a larger motion, or none)."""
+    if choice is not None:
+        return int(choice)
+    excursion = float(np.max(np.abs(Q - Q[0]))) if len(Q) else 0.0
+    if not 1e-9 < excursion < MAGNIFY_BELOW:
+        return 1
+    fits = [k for k in timeline.MAGNIFY.values() if k is not None and k * excursion <= MAGNIFY_TO]
+    return max(fits, default=1)
+
+
+def magnified(Q: np.ndarray | None, start: np.ndarray, k: int) -> np.ndarray | None:
+    return None if Q is None or k == 1 else start + k * (Q - start)
+
+
 def _ringed_joint(lesson, robot) -> int | None:
     """The 0-based joint the lesson steps (it gets the ring), or None when it names none."""
     j = getattr(lesson.scenario, "joint", None)
@@ -97,13 +119,37 @@ class ArmView(View):
                                       on_time=ctx.show_time,
                                       name=f"armlab-replay-{getattr(ctx.client, 'client_id', '?')}")
 
+        self._last: Simulation | None = None
+        self._lock = threading.Lock()              # the session's worker and the dropdown's callback
+        self.controls.magnify.on_update(self.controls.guarded(lambda: self._show(self._last, replace=True)))
+
     def new_run(self) -> None:
         self.replay.rewind()
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
-        q_ref = s.result.q_ref
-        self.trace.show(s.q, q_ref)
-        self.replay.play(s.t, s.q, arm_label(s, self.joint), Q_ref=q_ref)
+        self._last = s
+        self._show(s)
+
+    def _show(self, s: Simulation | None, replace: bool = False) -> None:
+        """The run's motion in 3D: the arm, its ghost and the path, all magnified alike."""
+        if s is None:
+            return
+        with self._lock:
+            self._pose(s, replace)
+
+    def _pose(self, s: Simulation, replace: bool) -> None:
+        Q, Q_ref = s.q, s.result.q_ref
+        k = magnification(Q, self.controls.magnification)
+        if k != 1:
+            Q, Q_ref = magnified(Q, s.q[0], k), magnified(Q_ref, s.q[0], k)
+        self.trace.show(Q, Q_ref)
+        label = arm_label(s, self.joint)
+        if k != 1:
+            label = (lambda base: lambda i: f"{base(i)}\nmotion shown ×{k} (the label's values are true)")(label)
+        if replace:
+            self.replay.retrack(Q, Q_ref, label)
+        else:
+            self.replay.play(s.t, Q, label, Q_ref=Q_ref)
 
     def close(self) -> None:
         self.replay.stop()
