@@ -191,6 +191,13 @@ class Robot:
         pin.framesForwardKinematics(self.model, data, _vec(q))
         return data.oMf[self.model.getFrameId(self.ee_frame)].translation.copy()
 
+    def ee_pose(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World position and 3 x 3 rotation of ee_frame (copies: oMf is a live view)."""
+        data = self._data()
+        pin.framesForwardKinematics(self.model, data, _vec(q))
+        M = data.oMf[self.model.getFrameId(self.ee_frame)]
+        return M.translation.copy(), M.rotation.copy()
+
     def jacobian(self, q: np.ndarray) -> np.ndarray:
         """J(q), 6 x n at ee_frame, LOCAL_WORLD_ALIGNED: rows ẋ, ẏ, ż, ω_x, ω_y, ω_z (world axes)."""
         return pin.computeFrameJacobian(self.model, self._data(), _vec(q),
