@@ -1,4 +1,5 @@
-"""armlab command line: `armlab run EXPERIMENT …` (headless experiments), serve, lessons, shoot."""
+"""armlab command line: `armlab run EXPERIMENT …` (headless experiments), serve, lessons, shoot,
+kinematics (app/kinematics_cli.py)."""
 from __future__ import annotations
 
 import argparse
@@ -41,6 +42,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     from app.experiments.registry import TYPES
+    from app.kinematics_cli import add_kinematics_parser
 
     ap = argparse.ArgumentParser(prog="armlab", description="Interactive lab for feedback control of rigid robot manipulators")
     sub = ap.add_subparsers(dest="command", required=True)
@@ -53,6 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
         one.set_defaults(func=cmd_run, cli=etype.cli)
     add_serve_parsers(sub)
     add_shoot_parser(sub)
+    add_kinematics_parser(sub)
     return ap
 
 

@@ -190,7 +190,7 @@ def _actuator(entry: Any, where: str, joint_names: tuple[str, ...], i: int) -> A
         raise RobotFileError(f"{where} (joint '{joint}'): {exc}") from None
 
 
-def _angle(value: Any, where: str) -> float:
+def parse_angle(value: Any, where: str) -> float:
     """A number, or a string like 'pi/2', '-3*pi/4' (exact named poses stay readable)."""
     if isinstance(value, str):
         m = _PI_EXPR.match(value)
@@ -219,7 +219,7 @@ def _poses(doc: dict, joint_names: tuple[str, ...], lower: np.ndarray, upper: np
         where = f"{shown}: poses.{name}"
         if not isinstance(values, list) or len(values) != n:
             raise RobotFileError(f"{where}: must be a list of {n} joint values, got {values!r}")
-        q = np.array([_angle(v, f"{where}[{j}]") for j, v in enumerate(values)])
+        q = np.array([parse_angle(v, f"{where}[{j}]") for j, v in enumerate(values)])
         for j in range(n):
             if name not in beyond and not lower[j] - 1e-9 <= q[j] <= upper[j] + 1e-9:
                 raise RobotFileError(

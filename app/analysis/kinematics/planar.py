@@ -44,12 +44,13 @@ class Planar2RGeometry:
                    name: str = "planar 2R") -> Planar2RGeometry:
         """Read l1, l2 and the plane from the joint placements; refuse another structure."""
         if model.njoints != 3:
-            raise KinematicsError(f"{name}: {model.njoints - 1} joints, not 2")
+            raise KinematicsError(f"not a planar 2R arm: {model.njoints - 1} joint(s), not 2")
         a1, a2 = revolute_axis(model, 1), revolute_axis(model, 2)
         shoulder, elbow = model.jointPlacements[1], model.jointPlacements[2]
         parent, tip = ee_placement(model, ee_frame)
         if parent != 2:
-            raise KinematicsError(f"{name}: ee_frame '{ee_frame}' is not carried by joint 2")
+            raise KinematicsError(f"not a planar 2R arm: ee_frame '{ee_frame}' is not carried "
+                                  f"by joint 2")
         t1 = elbow.translation                      # joint 1 frame: elbow at q = 0
         t2 = elbow.rotation @ tip.translation       # joint 1 frame: elbow → tip at q = 0
         l1, l2 = float(np.linalg.norm(t1)), float(np.linalg.norm(t2))
@@ -57,8 +58,8 @@ class Planar2RGeometry:
         planar = (np.allclose(elbow.rotation @ a2, a1, atol=1e-12) and l1 > 0 and l2 > 0
                   and abs(e1 @ a1) < 1e-12 and np.allclose(t2, l2 * e1, atol=1e-12))
         if not planar:
-            raise KinematicsError(f"{name}: not a planar 2R arm with both links along one "
-                                  f"line at q = 0 (parallel axes, tip on the link line)")
+            raise KinematicsError("not a planar 2R arm with both links along one line at q = 0 "
+                                  "(parallel axes, the tip on the links' line)")
         R = shoulder.rotation
         return cls(l1, l2, shoulder.translation.copy(), R @ a1, R @ e1,
                    np.asarray(lower, float).copy(), np.asarray(upper, float).copy(), name)

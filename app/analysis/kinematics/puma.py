@@ -54,17 +54,18 @@ class PumaGeometry:
     def from_model(cls, model: pin.Model, ee_frame: str, lower, upper,
                    name: str = "PUMA-type 6R") -> PumaGeometry:
         if model.njoints != 7:
-            raise KinematicsError(f"{name}: {model.njoints - 1} joints, not 6")
+            raise KinematicsError(f"not a PUMA-type arm: {model.njoints - 1} joint(s), not 6")
         for j in range(1, 7):
             if not np.allclose(revolute_axis(model, j), (0, 0, 1)):
-                raise KinematicsError(f"{name}: joint {j} does not turn about its z axis (DH)")
-        rows = [_dh(model.jointPlacements[j], name, j) for j in range(2, 7)]  # (d, a, α)
+                raise KinematicsError(f"not a PUMA-type arm: joint {j} does not turn about its "
+                                      f"z axis (DH)")
+        rows = [_dh(model.jointPlacements[j], j) for j in range(2, 7)]  # (d, a, α)
         (d1, a1, _), (d2, a2, _), (d3, a3, _), (d4, a4, _), (d5, a5, _) = rows
         parent, tool = ee_placement(model, ee_frame)
         shaped = (all(abs(r[2] - al) < 1e-12 for r, al in zip(rows, _ALPHA))
                   and max(abs(a1), abs(a4), abs(a5), abs(d5)) < 1e-12 and parent == 6)
         if not shaped:
-            raise KinematicsError(f"{name}: not a PUMA-type arm (α = 90°, 0, −90°, 90°, −90°, "
+            raise KinematicsError(f"not a PUMA-type arm (α = 90°, 0, −90°, 90°, −90°, "
                                   f"a1 = a4 = a5 = d5 = 0, ee_frame after joint 6)")
         return cls(model.jointPlacements[1].homogeneous.copy(), d1, a2, d2 + d3, a3, d4,
                    tool.homogeneous.copy(), np.asarray(lower, float).copy(),
@@ -115,13 +116,17 @@ class PumaGeometry:
             T = T @ _rz(qi) @ L
         return T[:3, 3].copy(), T[:3, :3].copy()
 
+    def wrist_frame(self, position, rotation) -> tuple[np.ndarray, np.ndarray]:
+        """(wrist centre, rotation) of joint 6's frame in DH frame 0 for an end-effector pose."""
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = rotation, position
+        W = np.linalg.inv(self.base) @ T @ np.linalg.inv(self.tool)
+        return W[:3, 3], W[:3, :3]
+
     def solve(self, position, rotation) -> tuple[list[tuple[np.ndarray, str]], str | None]:
         """Every (q, aspect) whose end-effector frame is at (position, rotation), joint limits
         not checked (eight for a generic pose), or ([], the reason it is out of reach)."""
-        T = np.eye(4)
-        T[:3, :3], T[:3, 3] = rotation, position
-        W = np.linalg.inv(self.base) @ T @ np.linalg.inv(self.tool)   # joint 6's frame in DH 0
-        (px, py, pz), R06 = W[:3, 3], W[:3, :3]
+        (px, py, pz), R06 = self.wrist_frame(position, rotation)
         h2, y = px * px + py * py, pz - self.d1
         if h2 + y * y > (self.a2 + self.L3) ** 2 + self.d3**2 + _TOL:
             return [], OUTSIDE
@@ -171,13 +176,14 @@ def _wrist(M: np.ndarray) -> list[tuple[tuple[float, float, float], str]]:
             ((wrap(q4 + math.pi), -q5, wrap(q6 + math.pi)), "flip")]
 
 
-def _dh(M: pin.SE3, name: str, j: int) -> tuple[float, float, float]:
+def _dh(M: pin.SE3, j: int) -> tuple[float, float, float]:
     """(d, a, α) of a placement Tz(d)·Tx(a)·Rx(α); KinematicsError if it is not one."""
     x, y, z = M.translation
     R = M.rotation
     alpha = math.atan2(R[2, 1], R[1, 1])
     if abs(y) > 1e-12 or not np.allclose(R, _link(0.0, 0.0, alpha)[:3, :3], atol=1e-12):
-        raise KinematicsError(f"{name}: joint {j}'s placement is not a DH Tz(d)·Tx(a)·Rx(α)")
+        raise KinematicsError(f"not a PUMA-type arm: joint {j}'s placement is not a DH "
+                              f"Tz(d)·Tx(a)·Rx(α)")
     return float(z), float(x), alpha
 
 

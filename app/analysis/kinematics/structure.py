@@ -21,4 +21,4 @@ def geometry_of(robot) -> Geometry:
                                    robot.name)
         except KinematicsError as e:
             refusals.append(str(e))
-    raise KinematicsError(f"{robot.name}: no closed-form kinematics (" + "; ".join(refusals) + ")")
+    raise KinematicsError(f"{robot.name}: no closed-form kinematics here: " + "; ".join(refusals))
