@@ -65,8 +65,8 @@ class PumaGeometry:
         shaped = (all(abs(r[2] - al) < 1e-12 for r, al in zip(rows, _ALPHA))
                   and max(abs(a1), abs(a4), abs(a5), abs(d5)) < 1e-12 and parent == 6)
         if not shaped:
-            raise KinematicsError(f"not a PUMA-type arm (α = 90°, 0, −90°, 90°, −90°, "
-                                  f"a1 = a4 = a5 = d5 = 0, ee_frame after joint 6)")
+            raise KinematicsError("not a PUMA-type arm (α = 90°, 0, −90°, 90°, −90°, "
+                                  "a1 = a4 = a5 = d5 = 0, ee_frame after joint 6)")
         return cls(model.jointPlacements[1].homogeneous.copy(), d1, a2, d2 + d3, a3, d4,
                    tool.homogeneous.copy(), np.asarray(lower, float).copy(),
                    np.asarray(upper, float).copy(), name)
