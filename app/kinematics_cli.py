@@ -66,6 +66,8 @@ def at_q(robot, args) -> dict:
                                          translational_manipulability)
 
     threshold = THRESHOLD if args.threshold is None else args.threshold
+    if not threshold >= 0 or threshold == float("inf"):
+        raise ParamError(f"--threshold: must be a finite σ_min >= 0, got {threshold:g}")
     q = joint_values(robot, args.q, "--q")
     x, R = ee_pose(robot, q)
     s = singularity(robot, q, threshold)

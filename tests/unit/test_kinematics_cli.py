@@ -91,6 +91,7 @@ def test_readable_summary(capsys):
     (["--robot", "planar2r", "--q", "pi/x,0"], ["--q[0]", "multiple of pi"]),
     (["--robot", "planar2r", "--q", "nan,0"], ["--q[0]"]),
     (["--robot", "pendulum", "--q", "0"], ["pendulum", "no closed-form"]),
+    (["--robot", "planar2r", "--q", "home", "--threshold", "nan"], ["--threshold"]),
     (["--robot", "planar2r", "--x", "0,1.7"], ["--x", "outside the outer boundary"]),
     (["--robot", "planar2r", "--x", "0.05,0.75"], ["--x", "inside the hole", "0.1847"]),
     (["--robot", "planar2r", "--x", "1,2,3,4"], ["--x", "2 values"]),

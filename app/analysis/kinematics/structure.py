@@ -11,7 +11,7 @@ Geometry = Planar2RGeometry | PumaGeometry
 _FORMS = (Planar2RGeometry, PumaGeometry)
 
 
-@functools.lru_cache(maxsize=None)     # a Robot is immutable and hashed by identity
+@functools.lru_cache(maxsize=64)       # a Robot is immutable and hashed by identity
 def geometry_of(robot) -> Geometry:
     """The robot's geometry as its file has it: a planar 2R arm or a PUMA-type 6R arm."""
     refusals = []
