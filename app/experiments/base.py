@@ -21,7 +21,7 @@ batches them with its own run (app.page.variants).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping
 
 from app.params import ParamSpec
@@ -57,3 +57,4 @@ class ExperimentType:
     simulation: Callable[..., Any]             # (analysis, *raw) → the run as the page draws it
     values_of: Callable[[Any], dict[str, float]]
     cli: Any                                   # module: HELP, add_arguments, run, summary
+    choice_labels: Mapping[str, Mapping[str, str]] = field(default_factory=dict)   # option → what a dropdown shows

@@ -127,7 +127,10 @@ def fmt(x: float | None, digits: int = 3, unit: str = "") -> str:
     s = f"{x:.{digits}g}"
     if "e" in s:
         mant, exp = s.split("e")
-        s = f"{mant}×10{str(int(exp)).translate(_SUPERSCRIPT)}"
+        if 0 < int(exp) < 6:                      # 1000 … 999 000 read better whole: 1230, not 1.23×10³
+            s = f"{float(s):.0f}"
+        else:
+            s = f"{mant}×10{str(int(exp)).translate(_SUPERSCRIPT)}"
     return f"{s} {unit}".rstrip().replace("-", "−")
 
 

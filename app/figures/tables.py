@@ -276,10 +276,10 @@ def motor_readout(m: MotorReadout) -> str:
 
 
 def _given(lesson, name: str, value) -> str:
-    """"K_p = 40" for a slider, "Controller: pd" for a choice."""
+    """"K_p = 40" for a slider, "Controller: PD" for a choice (as its dropdown shows it)."""
     if isinstance(value, str):
-        label = next((c.label for c in lesson.choices if c.name == name), name)
-        return f"{label}: {value}"
+        choice = next((c for c in lesson.choices if c.name == name), None)
+        return f"{choice.label}: {choice.label_of(value)}" if choice else f"{name}: {value}"
     return f"{lesson.slider(name).symbol} = {fmt(value / lesson.slider(name).scale)}"
 
 

@@ -22,7 +22,7 @@ _SCENARIO_KEYS = {"experiment": True, "joint": True, "controller": True, "durati
                   "reference": False, "target_pose": False, "start_pose": False, "joints": False}
 _SLIDER_KEYS = {"name": True, "symbol": True, "unit": True, "min": True, "max": True, "step": True,
                 "initial": True, "group": False, "scale": False}
-_CHOICE_KEYS = {"name": True, "label": True, "options": True, "initial": True, "group": False}
+_CHOICE_KEYS = {"name": True, "label": True, "options": True, "initial": True, "group": False, "labels": False}
 _EXERCISE_KEYS = {"question": True, "check": False, "answer": False, "given": False}
 _CHECK_KEYS = {"quantity": True, "target": False, "tol": False, "min": False, "max": False}
 _ANSWER_KEYS = {"quantity": True, "label": True, "tol": False, "rel": False}
@@ -164,7 +164,14 @@ def _choice(doc: _Doc, raw: Any, i: int) -> Choice:
     if c["initial"] not in options:
         raise doc.error(f"{path}.initial", f"must be one of the options {', '.join(options)}, got {c['initial']!r}")
     group = _text(doc, c.get("group", "Parameters"), f"{path}.group")
-    return Choice(name, _text(doc, c["label"], f"{path}.label"), tuple(options), c["initial"], group)
+    known = doc.etype.choice_labels.get(name, {})
+    labels = c.get("labels", [known.get(o, o) for o in options])
+    if not isinstance(labels, list) or len(labels) != len(options):
+        raise doc.error(f"{path}.labels", f"must be a list of {len(options)} texts, one per option")
+    labels = [_text(doc, t, f"{path}.labels[{j}]") for j, t in enumerate(labels)]
+    if len(set(labels)) != len(labels):
+        raise doc.error(f"{path}.labels", "must be different from each other")
+    return Choice(name, _text(doc, c["label"], f"{path}.label"), tuple(options), c["initial"], group, tuple(labels))
 
 
 def _quantity(doc: _Doc, name: Any, path: str) -> str:

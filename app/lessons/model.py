@@ -62,6 +62,18 @@ class Choice:
     options: tuple[str, ...]
     initial: str
     group: str = "Parameters"
+    shown: tuple[str, ...] = ()      # what the dropdown shows for each option (default: the option)
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        return self.shown or self.options
+
+    def label_of(self, option: str) -> str:
+        return dict(zip(self.options, self.labels)).get(option, option)
+
+    def option_of(self, label: str) -> str | None:
+        """The option a dropdown label stands for (None: no option of this choice)."""
+        return dict(zip(self.labels, self.options)).get(label)
 
 
 @dataclass(frozen=True)

@@ -353,18 +353,19 @@ class Session:
 
     def _add_choice(self, choice) -> None:
         """A dropdown for a text-valued experiment field (lessons.CHOICE_FIELDS)."""
-        handle = self.client.gui.add_dropdown(choice.label, options=choice.options,
-                                              initial_value=self.values.get(choice.name, choice.initial))
+        handle = self.client.gui.add_dropdown(choice.label, options=choice.labels,
+                                              initial_value=choice.label_of(self.values.get(choice.name, choice.initial)))
         self._sliders[choice.name] = handle
         lesson_id = self.lesson.id
 
         @handle.on_update
         @self.guarded
         async def _(event) -> None:
-            if self.lesson is None or lesson_id != self.lesson.id or handle.value not in choice.options:
+            option = choice.option_of(handle.value)      # the dropdown shows labels, the model takes options
+            if self.lesson is None or lesson_id != self.lesson.id or option is None:
                 return
-            if self.values.get(choice.name) != handle.value:
-                self.values[choice.name] = handle.value
+            if self.values.get(choice.name) != option:
+                self.values[choice.name] = option
                 self.inbox.post_values(lesson_id, self.values)
 
     def set_values(self, lesson_id: str, values: dict[str, float]) -> None:
@@ -374,7 +375,9 @@ class Session:
             return
         for name, value in values.items():
             spec = self.lesson.slider(name)
-            value = spec.clamp(value)
+            # to the digits the box holds (a design's K_d = 0.00791666… shows and runs as 0.00792)
+            shown = round(spec.clamp(value) / spec.scale, self._entries[name].decimals)
+            value = spec.clamp(shown * spec.scale)
             self.values[name] = value
             shown = round(value / spec.scale, 12)
             with self._entry_lock:                    # ends any typing in its box

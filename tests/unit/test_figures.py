@@ -246,6 +246,9 @@ def test_inbox_keeps_only_the_newest_values():
 def test_fmt_never_prints_nan():
     assert figures.fmt(None) == "—" and figures.fmt(math.inf) == "not reached"
     assert figures.fmt(1.234e-5) == "1.23×10⁻⁵" and figures.fmt(-0.5, unit="rad") == "−0.5 rad"
+    # thousands are written whole (3 significant digits), a million and more with a power of ten
+    assert [figures.fmt(x) for x in (1000.0, 1234.5, -45678.0, 999_499.0, 2.5e6)] == [
+        "1000", "1230", "−45700", "999000", "2.5×10⁶"]
     assert json.dumps(figures.fmt(0.0)) == '"0"'
 
 

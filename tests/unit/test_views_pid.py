@@ -258,3 +258,28 @@ def test_same_numbers_gap_is_what_the_figure_says():
     assert gap_db > 1.0                                         # visible: T_d/T_i ≈ 0.19 at these gains
     spec = figures.pid_forms_spec(js_designs.pid_forms(a))
     assert any(figures.fmt(gap_db) + " dB" in n["text"] for n in spec["layout"]["annotations"])
+
+
+def test_a_dropdown_shows_each_option_by_its_name_and_a_lesson_may_rename_them(tmp_path):
+    """The dropdown shows words, not the model's field values ("backcalc"); the exercise's
+    "First set …" says what the dropdown shows; labels a lesson gives are checked."""
+    from app.figures.tables import _given
+
+    (aw,) = [c for c in LESSONS["pid"].choices if c.name == "antiwindup"]
+    assert aw.options == ("none", "clamp", "backcalc")
+    assert aw.labels == ("none", "clamping", "back-calculation")
+    assert aw.option_of("back-calculation") == "backcalc" and aw.option_of("backcalc") is None
+    assert _given(LESSONS["pid"], "antiwindup", "clamp") == "Anti-windup: clamping"
+    (ctl,) = [c for c in LESSONS["computed-torque"].choices if c.name == "controller"]
+    assert ctl.labels == ("PD", "PD + feedforward", "computed torque")
+    text = LESSONS["pid"].source.read_text(encoding="utf-8")
+    for labels, field, why in (("[a, b]", "choices[0].labels", "list of 3"), ("[a, a, b]", "choices[0].labels", "different")):
+        path = tmp_path / "pid.md"
+        path.write_text(text.replace("initial: none, group: Controller}",
+                                     f"initial: none, group: Controller, labels: {labels}}}"), encoding="utf-8")
+        with pytest.raises(LessonError, match=why) as info:
+            load_lesson(path)
+        assert f"field '{field}'" in str(info.value)
+    path.write_text(text.replace("initial: none, group: Controller}",
+                                 "initial: none, group: Controller, labels: [off, clamped, tracking]}"), encoding="utf-8")
+    assert [c for c in load_lesson(path).choices if c.name == "antiwindup"][0].labels == ("off", "clamped", "tracking")

@@ -38,7 +38,9 @@ from app.experiments.joint_step.spec import (ACTUATOR_FIELDS, ANTIWINDUP, CONTRO
 TYPE = ExperimentType(
     name="joint-step", request_type=JointStep, params=JOINT_STEP_PARAMS, controllers=tuple(CONTROLLERS),
     references=REFERENCES, choices=CHOICE_FIELDS, quantities=QUANTITIES, from_lesson=from_lesson,
-    analyse=analyse, run_job=run_job, simulation=simulation, values_of=values_of, cli=cli)
+    analyse=analyse, run_job=run_job, simulation=simulation, values_of=values_of, cli=cli,
+    choice_labels={"antiwindup": {"clamp": "clamping", "backcalc": "back-calculation"},
+                   "observer_model": {"reduced+gravity": "reduced + gravity", "full+gravity": "full + gravity"}})
 
 __all__ = [
     "TYPE", "Analysis", "JEff", "Simulation", "analyse", "eps_vel", "j_eff_range", "ramp_load", "simulate_analysis",

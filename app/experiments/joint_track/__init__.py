@@ -27,7 +27,9 @@ from app.experiments.joint_track.spec import CONTROLLERS, MODES, MOTIONS, PARAMS
 TYPE = ExperimentType(
     name="joint-track", request_type=JointTrack, params=PARAMS, controllers=CONTROLLERS, references=MOTIONS,
     choices={"controller": CONTROLLERS, "mode": MODES, "motion": MOTIONS}, quantities=QUANTITIES, from_lesson=from_lesson, analyse=analyse,
-    run_job=run_job, simulation=simulation, values_of=values_of, cli=cli)
+    run_job=run_job, simulation=simulation, values_of=values_of, cli=cli,
+    choice_labels={"controller": {"pd": "PD", "pid": "PID", "feedforward": "PD + feedforward",
+                                  "computed-torque": "computed torque"}})
 
 __all__ = ["TYPE", "JointLoop", "resolve", "LinkFeedforward", "make_law", "QUANTITIES", "Analysis", "Simulation",
            "analyse", "from_lesson", "simulation", "values_of", "metrics", "motion", "rest_state", "robots",
