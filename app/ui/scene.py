@@ -32,6 +32,8 @@ TRACE_RGB = (232, 89, 12)    # the simulated path (solid) …
 TRACE_REF_RGB = (150, 185, 240)  # … and the reference's (lighter, dashed: every other segment)
 TRACE_PX = 3.0               # line thickness, screen pixels
 _MOVED = 5e-4              # a link's local position is re-sent when it changed by more (m) …
+_STILL = 1e-6              # rad: joints that moved less since the last check are not posed again
+                           # (most of a step response: the forward kinematics is most of a frame's cost)
 _TURNED = 1e-4             # … its local orientation when an entry of its rotation did: the errors
                            # add up along the chain, ≤ 0.1 mm a metre of arm a link, well under a
                            # pixel at the zoom that frames an arm
@@ -87,6 +89,7 @@ class ArmScene:
         self._frames: dict[str, object] = {}
         self._last: dict[str, np.ndarray] = {}          # world pose of each link, as last posed
         self._sent: dict[str, tuple[np.ndarray, np.ndarray]] = {}   # local (position, rotation) sent
+        self._q_checked: np.ndarray | None = None       # the joints at the last full check
         q = robot.q_home()
         poses = robot.fk(q)
         self.parent = link_parents(robot, [link for link, _ in poses])
@@ -159,6 +162,10 @@ class ArmScene:
     def changes(self, q: np.ndarray) -> list[tuple[object, str, np.ndarray]]:
         """What posing the links for q sends: (frame, "position" | "wxyz", value) for each local
         position or orientation that changed by more than _MOVED, _TURNED (taken as sent)."""
+        q = np.asarray(q, dtype=float)
+        if self._q_checked is not None and np.max(np.abs(q - self._q_checked)) < _STILL:
+            return []                                  # the joints have not moved since the last check
+        self._q_checked = q.copy()
         out = []
         world = dict(self.robot.fk(q))
         for link, T in world.items():

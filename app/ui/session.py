@@ -338,8 +338,9 @@ class Session:
     def _add_slider(self, spec: Slider) -> None:
         lo, hi, step, v0 = (round(v / spec.scale, 12) for v in (spec.min, spec.max, spec.step,
                                                                  self.values.get(spec.name, spec.initial)))
-        handle = self.client.gui.add_slider(spec.label, min=lo, max=hi, step=step, initial_value=v0,
-                                            hint=f"{spec.symbol}: {lo:g} … {hi:g} {spec.unit}".rstrip())
+        # no hint: its tooltip covered the row above, and the label (symbol, unit) and the marks
+        # under the slider (its range, in the units shown) already say what it would
+        handle = self.client.gui.add_slider(spec.label, min=lo, max=hi, step=step, initial_value=v0)
         decimals = box_decimals(lo, hi, step, v0)
         handle.precision = decimals                   # a point can be typed beside an integer step
         self._sliders[spec.name] = handle

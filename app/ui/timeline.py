@@ -5,8 +5,8 @@ ghost) at REPLAY_FPS poses a second, through a Clock: run time = position + spee
 since the anchor), clamped to the run's duration T. A new simulation plays as before the
 timeline existed: rest at the start, play, rest at the end, and again, for as long as the page
 is open and the student works in it: after IDLE_S without a move of theirs (a slider, a control)
-it pauses at the end pose — a replay costs the server's one event loop a few % of a core per
-student (bench/replay.py), an idle tab nothing. The student can pause, play from where the arm
+it pauses at the end pose — a looping replay costs the server about 4 % of a core a student,
+mostly this thread's own posing and cursor work (bench/replay.py), an idle tab nothing. The student can pause, play from where the arm
 is (from the start once it is at the end; it loops on from there), choose the speed (×0.1 … ×1)
 and scrub the time slider, which pauses the replay and poses the arm (and ghost) at that time.
 
