@@ -38,9 +38,10 @@ def test_each_exercise_and_its_state_stay_in_view_beside_its_first_slider(open_p
         for k, ex in enumerate(lesson.exercises):
             session.kept.done = set(range(k))            # as if the student had done those before
             sliders = {name: v for name, v in ex.given if not isinstance(v, str)}
+            choices = {c.name: c for c in lesson.choices}
             for name, v in ex.given:
-                if isinstance(v, str):
-                    session._sliders[name].value = v     # a choice, as the dropdown sets it
+                if isinstance(v, str):                   # a choice, as its dropdown sets it (by label)
+                    session._sliders[name].value = choices[name].label_of(v)
             if sliders:
                 session.set_values(lesson.id, sliders)
             else:

@@ -383,7 +383,7 @@ def test_error_vs_gain_view_collects_points_of_the_runs(lessons):
 
 def test_tune_button_moves_the_slider_in_a_live_session():
     """Through a real server and viser's websocket: the button sets K_d for ζ = 1, the K_d
-    slider shows it (rel 1e-9) and the next computation runs with it."""
+    slider shows it (to the digits its box holds) and the next computation runs with it."""
     import socket
 
     from app.ui.server import LabServer
@@ -400,10 +400,14 @@ def test_tune_button_moves_the_slider_in_a_live_session():
             client.click("Set K_d for ζ = 1")
             client.wait_status(2, timeout=60)
             a = analysis(session.lesson, **session.shown_values)
-            kd = linear.kd_for_critical_damping(a.actuator, a.loop.J_eff, 40.0).value
-            assert math.isclose(session.shown_values["Kd"], kd, rel_tol=1e-9)
+            exact = linear.kd_for_critical_damping(a.actuator, a.loop.J_eff, 40.0).value
+            # set to the digits the K_d box holds: the box shows the value the model runs
+            spec = session.lesson.slider("Kd")
+            kd = round(exact / spec.scale, session._entries["Kd"].decimals) * spec.scale
+            assert math.isclose(kd, exact, rel_tol=1e-4)
+            assert math.isclose(session.shown_values["Kd"], kd, rel_tol=1e-12)
             slider = client.find("K_d", "Slider")
-            client.wait(lambda s: math.isclose(float(slider.value), kd, rel_tol=1e-9), what="the K_d slider")
-            assert math.isclose(a.zeta_wn[0], 1.0, rel_tol=1e-9)
+            client.wait(lambda s: math.isclose(float(slider.value), kd / spec.scale, rel_tol=1e-12), what="the K_d slider")
+            assert math.isclose(a.zeta_wn[0], 1.0, rel_tol=1e-4)
     finally:
         lab.stop()
