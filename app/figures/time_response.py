@@ -51,9 +51,11 @@ def step_response_spec(p: StepPlot) -> dict:
                 notes.append(_note("simulated robot: not settled within the run — no step metrics",
                                    y=0.90 if notes else 0.98, color=ORANGE))
             elif m.get("saturated"):
-                notes.append(_note(f"the drive saturated for {1000 * m['saturated_time']:.0f} ms: "
-                                   f"the linear model does not hold there", y=0.90 if notes else 0.98,
-                                   color=ORANGE))
+                # in the voltage plot, above +v_max, where the clipped voltage cannot reach
+                notes.append({"text": f"saturated for {1000 * m['saturated_time']:.0f} ms: the linear model "
+                                      f"does not hold there", "xref": "x2 domain", "yref": "y2", "x": 0.02,
+                              "y": fr.v_max, "xanchor": "left", "yanchor": "bottom", "showarrow": False,
+                              "font": {"size": 11, "color": ORANGE}})
     elif s is not None:
         notes.append(_note("simulated robot: UNSTABLE before the step — " + (s.reason or ""),
                            y=0.90 if notes else 0.98))

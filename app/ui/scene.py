@@ -218,7 +218,7 @@ class ArmScene:
         return np.concatenate(corners) if corners else np.zeros((1, 3))
 
     def remove(self) -> None:
-        for h in self._handles + list(self._frames.values()):
+        for h in self._handles + list(reversed(self._frames.values())):   # a link before its parent
             try:
                 h.remove()
             except Exception:  # the client may already be gone

@@ -180,6 +180,14 @@ class Session:
         self.kept = progress_store.Progress()
         self.inbox.post_lesson(lesson_id)
 
+    def restore_layout(self) -> None:
+        """Build the lesson's page anew, with the values and progress this browser keeps: the
+        panes come back as the lesson places them. (A pane dragged onto the other merges their
+        tabs, and viser's "Reset Panel Layout" does not split them again: placing the panels
+        anew does not either, new panels do.)"""
+        if self.lesson is not None:
+            self.inbox.post_lesson(self.lesson.id)
+
     def _set_status(self, text: str, progress: float | None = None) -> None:
         if self.status.content != text:
             self.status.content = text
@@ -331,6 +339,10 @@ class Session:
         for name in plots + [v for v in lesson.views if v not in PLOTS]:
             self._views.append(VIEWS[name](ctx))
         with container:
+            relayout = gui.add_button("Restore the layout", hint="Put the charts and the lesson text back "
+                                      "in their two panes (after a pane was dragged onto the other); "
+                                      "the values and the exercises done stay")
+            relayout.on_click(self.guarded(lambda _event: self.restore_layout()))
             reset = gui.add_button("Reset this lesson",
                                    hint="Forget the values and the exercises done in this lesson (this browser)")
             reset.on_click(self.guarded(lambda _event: self.reset_lesson()))

@@ -87,7 +87,11 @@ def test_step_plot_with_a_run_draws_the_run_and_says_it_saturated():
     np.testing.assert_array_equal(trace(spec, "simulated robot")["y"], FIRST_ORDER)
     np.testing.assert_array_equal(trace(spec, "voltage v")["y"], v)
     texts = [n["text"] for n in spec["layout"]["annotations"]]
-    assert "the drive saturated for 50 ms: the linear model does not hold there" in texts
+    assert "saturated for 50 ms: the linear model does not hold there" in texts
+    (sat,) = [n for n in spec["layout"]["annotations"] if n["text"].startswith("saturated")]
+    # in the voltage plot, just above +v_max, which the clipped voltage never passes: on no data
+    assert (sat["xref"], sat["yref"], sat["y"], sat["yanchor"]) == ("x2 domain", "y2", FRAME.v_max, "bottom")
+    assert np.max(v) <= FRAME.v_max
     assert "ε_pos (linear) = 0.1 rad" in texts
     stale = valid(figures.step_response_spec(
         figures.StepPlot(FRAME, T, FIRST_ORDER, stable=True, eps_pos=None, run=run, stale=True)))
