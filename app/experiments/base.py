@@ -38,6 +38,7 @@ class Quantity:
     unit: str
     kind: str
     get: Callable[[Any, Any], float | None]
+    undefined: str = ""              # what None means here, said where "—" would be (e.g. "no table: N = 0")
 
 
 @dataclass(frozen=True)

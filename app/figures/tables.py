@@ -296,7 +296,7 @@ def exercise_state(lesson, st, done: set[int] = frozenset(), sep: str = "\n\n") 
         lines = ["… waiting for the simulation"]
     elif len(st.conditions) == 1 and st.answer is None:
         c = st.conditions[0]
-        shown = fmt(c.value, unit=c.unit)
+        shown = _shown(c)
         if st.passed:
             lines = [f'<span style="color:{GREEN}">**✓ Done:**</span> {c.label} = {shown}.']
         else:
@@ -340,9 +340,14 @@ def exercise_focus(lesson, states, done: set[int]) -> str:
     return f"**Exercise {st.number} of {len(states)}** (below) · {exercise_state(lesson, st, done, sep=' · ')}"
 
 
+def _shown(c) -> str:
+    """A condition's value, or what its absence means ("—" when the quantity does not say)."""
+    return fmt(c.value, unit=c.unit) if c.value is not None or not c.undefined else c.undefined
+
+
 def _condition(c) -> str:
     wanted = f"{c.wanted} {c.unit}".rstrip()
-    return f"{'✓' if c.passed else '○'} {c.label} = {fmt(c.value, unit=c.unit)} (wanted {wanted})"
+    return f"{'✓' if c.passed else '○'} {c.label} = {_shown(c)} (wanted {wanted})"
 
 
 def _answer(ans) -> str:

@@ -17,6 +17,7 @@ class ConditionState:
     value: float | None
     passed: bool
     wanted: str                      # the check in words ("1 ± 0.02", "≤ 0.05")
+    undefined: str = ""              # what value None means (the quantity's own words)
 
 
 @dataclass(frozen=True)
@@ -70,7 +71,7 @@ def evaluate(lesson, a, s, values: dict[str, float], answers: dict[int, float | 
             q = quantities[c.quantity]
             value = q.get(a, s)
             waiting |= q.kind == "sim" and s is None
-            conditions.append(ConditionState(q.label, q.unit, value, c.passes(value), c.describe()))
+            conditions.append(ConditionState(q.label, q.unit, value, c.passes(value), c.describe(), q.undefined))
         answer = None
         if ex.answer is not None:
             q = quantities[ex.answer.quantity]

@@ -182,3 +182,17 @@ def test_computed_torque_friction_the_moving_elbow_pays_the_still_shoulder_stick
     assert on.metrics["max_error"][1] == 0.0
     assert 1e-6 < off.metrics["max_error"][1] < 2e-5
     assert run("computed-torque", gravity_only=1)[2][0].missing == ("coulomb",)
+
+
+def test_an_undefined_quantity_says_why_instead_of_a_dash():
+    """computed-torque's exercise 2 before any table runs (N = 0): the state says no table runs,
+    not "= —"; with a table it gives the number."""
+    from app.figures.tables import exercise_state
+
+    lesson = LESSONS["computed-torque"]
+    st = run("computed-torque", lut=0)[2][1]
+    assert st.conditions[0].value is None
+    text = exercise_state(lesson, st)
+    assert "= — (no table runs: N = 0, or ξ₂ from gravity only); wanted 0.0232 ± 0.0035 N·m." in text
+    st = run("computed-torque", lut=10)[2][1]
+    assert "no table runs" not in exercise_state(lesson, st) and "= 0.5" in exercise_state(lesson, st)

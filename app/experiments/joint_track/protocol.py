@@ -137,7 +137,7 @@ PER_JOINT_QUANTITIES = tuple(q for k in range(6) for q in (
 
 QUANTITIES: dict[str, Quantity] = {q.name: q for q in PER_JOINT_QUANTITIES + (
     Quantity("table_error", "largest error of the table's ξ₂ torque against Newton–Euler", "N·m", "linear",
-             _table_error),
+             _table_error, undefined="— (no table runs: N = 0, or ξ₂ from gravity only)"),
     Quantity("max_error", "largest tracking error |q* − q| of the worst joint", "rad", "sim", _sim("max_error")),
     Quantity("rms_error", "rms tracking error of the worst joint", "rad", "sim", _sim("rms_error")),
     Quantity("final_error", "largest |q* − q| at the end of the run", "rad", "sim",
