@@ -15,7 +15,6 @@ newer values wait (a computation finished while newer values came in stays "comp
 """
 from __future__ import annotations
 
-import asyncio
 import contextlib
 import inspect
 from collections import deque
@@ -26,7 +25,7 @@ import traceback
 import warnings
 from typing import Any, Callable
 
-from app.lessons import Lesson, Slider
+from app.lessons import Lesson
 from app.params import ParamError
 from app.page import variants
 from app.experiments.registry import get as experiment_type
@@ -35,7 +34,7 @@ from app.ui import progress as progress_store
 from app.ui import scene
 from app.ui.chrome import SLIDER_KEYS_GUARD, STATUS_COMPUTING, STORAGE_KEY, column_widths, status_done
 from app.ui.inbox import Inbox
-from app.ui.entry import Entry, Taken, box_decimals
+from app.ui.lesson_controls import LessonControls
 from app.ui.timeline import SETTLE_S
 from app.ui.views import PLOTS, VIEWS, PlotView, View, ViewContext
 
@@ -65,10 +64,7 @@ class Session:
         self.inbox = Inbox()
         self._views: list[View] = []
         self._lesson_handles: list = []
-        self._sliders: dict[str, Any] = {}
-        self._entries: dict[str, Entry] = {}          # the typed-entry state of each slider
-        self._entry_lock = threading.Lock()           # the event loop and set_values' callers
-        self._timers: dict[str, asyncio.TimerHandle] = {}
+        self.controls: LessonControls | None = None   # the lesson's sliders and dropdowns
         self._j_eff_md = None
         self._closed = False
         self._framed: tuple[scene.ArmScene, tuple] | None = None   # the arm framed, at the view's size then
@@ -287,6 +283,8 @@ class Session:
 
     def _build_lesson(self, lesson: Lesson) -> None:
         gui = self.client.gui
+        self.controls = LessonControls(self.client, lesson, self.values, guarded=self.guarded,
+                                       post=lambda: self.inbox.post_values(lesson.id, self.values))
         container = gui.add_folder(None)
         self._lesson_handles.append(container)
         groups: dict[str, Any] = {}
@@ -297,14 +295,14 @@ class Session:
                 if spec.group not in groups:
                     groups[spec.group] = gui.add_folder(spec.group)
                 with groups[spec.group]:
-                    self._add_slider(spec)
+                    self.controls.add_slider(spec)
                     if spec.name == "J_eff":
                         self._j_eff_md = gui.add_markdown("")
             for choice in lesson.choices:
                 if choice.group not in groups:
                     groups[choice.group] = gui.add_folder(choice.group)
                 with groups[choice.group]:
-                    self._add_choice(choice)
+                    self.controls.add_choice(choice)
         plots = [v for v in lesson.views if v in PLOTS]
         top = gui.add_panel()
         top.dock_right()
@@ -347,102 +345,11 @@ class Session:
                                    hint="Forget the values and the exercises done in this lesson (this browser)")
             reset.on_click(self.guarded(lambda _event: self.reset_lesson()))
 
-    def _add_slider(self, spec: Slider) -> None:
-        lo, hi, step, v0 = (round(v / spec.scale, 12) for v in (spec.min, spec.max, spec.step,
-                                                                 self.values.get(spec.name, spec.initial)))
-        # no hint: its tooltip covered the row above, and the label (symbol, unit) and the marks
-        # under the slider (its range, in the units shown) already say what it would
-        handle = self.client.gui.add_slider(spec.label, min=lo, max=hi, step=step, initial_value=v0)
-        decimals = box_decimals(lo, hi, step, v0)
-        handle.precision = decimals                   # a point can be typed beside an integer step
-        self._sliders[spec.name] = handle
-        self._entries[spec.name] = Entry(lo, hi, step, v0, decimals)
-        lesson_id = self.lesson.id
-
-        @handle.on_update
-        @self.guarded
-        async def _(event) -> None:
-            self.on_slider(lesson_id, spec, handle, from_browser=event.client is not None)
-
-    def _add_choice(self, choice) -> None:
-        """A dropdown for a text-valued experiment field (lessons.CHOICE_FIELDS)."""
-        handle = self.client.gui.add_dropdown(choice.label, options=choice.labels,
-                                              initial_value=choice.label_of(self.values.get(choice.name, choice.initial)))
-        self._sliders[choice.name] = handle
-        lesson_id = self.lesson.id
-
-        @handle.on_update
-        @self.guarded
-        async def _(event) -> None:
-            option = choice.option_of(handle.value)      # the dropdown shows labels, the model takes options
-            if self.lesson is None or lesson_id != self.lesson.id or option is None:
-                return
-            if self.values.get(choice.name) != option:
-                self.values[choice.name] = option
-                self.inbox.post_values(lesson_id, self.values)
-
     def set_values(self, lesson_id: str, values: dict[str, float]) -> None:
-        """Move several sliders at once (a view's tuning action; SI values, clamped to the
-        sliders' ranges) and post one computation."""
-        if self.lesson is None or lesson_id != self.lesson.id:
-            return
-        for name, value in values.items():
-            spec = self.lesson.slider(name)
-            # to the digits the box holds (a design's K_d = 0.00791666… shows and runs as 0.00792)
-            shown = round(spec.clamp(value) / spec.scale, self._entries[name].decimals)
-            value = spec.clamp(shown * spec.scale)
-            self.values[name] = value
-            shown = round(value / spec.scale, 12)
-            with self._entry_lock:                    # ends any typing in its box
-                self._entries[name].moved(shown)
-            self._sliders[name].value = shown
-        self.inbox.post_values(lesson_id, self.values)
-
-    def on_slider(self, lesson_id: str, spec: Slider, handle, from_browser: bool = True) -> None:
-        """A slider's value changed: a key in its box or a drag (from the browser), or the server
-        set it. The typed-entry rules (app/ui/entry.py) say whether it is taken now or later."""
-        if self.lesson is None or lesson_id != self.lesson.id:
-            return
-        entry = self._entries[spec.name]
-        with self._entry_lock:
-            taken = entry.receive(handle.value) if from_browser else entry.moved(handle.value)
-        self._take(lesson_id, spec, handle, taken)
-        self._schedule(lesson_id, spec, handle, entry)
-
-    def _schedule(self, lesson_id: str, spec: Slider, handle, entry: Entry) -> None:
-        """Poll the entry when its held value is due (on the event loop, where its values come)."""
-        if (old := self._timers.pop(spec.name, None)) is not None:
-            old.cancel()
-        if entry.deadline is None:
-            return
-
-        @self.guarded
-        def due() -> None:
-            if self._entries.get(spec.name) is not entry:         # the lesson was left meanwhile
-                return
-            with self._entry_lock:
-                taken = entry.poll()
-            self._take(lesson_id, spec, handle, taken)
-            self._schedule(lesson_id, spec, handle, entry)       # a timer that fired early waits again
-
-        delay = max(0.0, entry.deadline - entry.clock()) + 0.005
-        self._timers[spec.name] = asyncio.get_running_loop().call_later(delay, due)
-
-    def _take(self, lesson_id: str, spec: Slider, handle, taken: Taken | None) -> None:
-        """Use a taken value: a clamped one is written back into the box and said, once."""
-        if taken is None or self.lesson is None or lesson_id != self.lesson.id:
-            return
-        if taken.clamped:
-            handle.value = taken.value
-            self.client.add_notification(
-                title="Value clamped", color="yellow", auto_close_seconds=6.0,
-                body=f"{spec.symbol} = {taken.typed:g} is outside {spec.min / spec.scale:g} … "
-                     f"{spec.max / spec.scale:g} {spec.unit}: set to {taken.value:g}.")
-        value = spec.clamp(taken.value * spec.scale)
-        if self.values.get(spec.name) == value:
-            return
-        self.values[spec.name] = value
-        self.inbox.post_values(lesson_id, self.values)
+        """Move several sliders of lesson `lesson_id` at once (a view's tuning action, SI values)
+        and post one computation (app/ui/lesson_controls.py)."""
+        if self.controls is not None and self.lesson is not None and lesson_id == self.lesson.id:
+            self.controls.set_values(values)
 
     def _show_time(self, t: float | None, send: bool = True) -> None:
         """The time the arm shows: every plot with time axes moves its cursor there (the replay
@@ -499,13 +406,14 @@ class Session:
         for h in reversed(self._lesson_handles):
             with contextlib.suppress(Exception):
                 h.remove()
-        self._views, self._lesson_handles, self._sliders, self._j_eff_md = [], [], {}, None
-        self._entries, self._timers = {}, {}          # a timer still due finds no entry of its own
+        if self.controls is not None:
+            self.controls.close()                     # a timer still due finds it closed
+        self._views, self._lesson_handles, self.controls, self._j_eff_md = [], [], None, None
 
     # --- end -------------------------------------------------------------------------------------
     def slider(self, name: str):
-        """The slider handle of parameter `name` in the current lesson (tests drive it)."""
-        return self._sliders[name]
+        """The slider (or dropdown) of parameter `name` in the current lesson (tests drive it)."""
+        return self.controls.handles[name]
 
     @property
     def views(self) -> list[View]:
@@ -528,7 +436,9 @@ class Session:
         for t in threads:
             if t is not threading.current_thread():
                 t.join(timeout)
-        self._views, self._lesson_handles, self._sliders, self._entries = [], [], {}, {}
+        if self.controls is not None:
+            self.controls.close()
+        self._views, self._lesson_handles, self.controls = [], [], None
 
 
 def _set_md(md, text: str) -> None:

@@ -41,7 +41,7 @@ def test_each_exercise_and_its_state_stay_in_view_beside_its_first_slider(open_p
             choices = {c.name: c for c in lesson.choices}
             for name, v in ex.given:
                 if isinstance(v, str):                   # a choice, as its dropdown sets it (by label)
-                    session._sliders[name].value = choices[name].label_of(v)
+                    session.slider(name).value = choices[name].label_of(v)
             if sliders:
                 session.set_values(lesson.id, sliders)
             else:

@@ -30,7 +30,7 @@ def test_choice_dropdown_and_tuning_button(connect):
     # the button sets the formula's gains to the digits their boxes hold: shown and used alike
     def boxed(name, x):
         spec = session.lesson.slider(name)
-        return round(x / spec.scale, session._entries[name].decimals) * spec.scale
+        return round(x / spec.scale, session.controls.entries[name].decimals) * spec.scale
     kp, ki = boxed("Kp", so.parallel.Kp), boxed("Ki", so.parallel.Ki)
     assert kp == pytest.approx(so.parallel.Kp, rel=1e-3) and kp != so.parallel.Kp
     wait_until(lambda: session.shown_values.get("Kp") == pytest.approx(kp, rel=1e-12)

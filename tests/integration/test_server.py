@@ -131,7 +131,7 @@ def test_a_raising_callback_is_contained(connect, lab):
     def boom_gui(*args, **kw):
         raise ValueError("boom in a GUI callback")
 
-    sa.on_slider = boom_gui                 # the slider callback itself raises
+    sa.controls.on_slider = boom_gui        # the slider callback itself raises
     a.set_slider("K_p", 41.0)
     a.wait(lambda s: any("GUI callback" in n["body"] for n in s.notifications), what="second error")
 
@@ -141,7 +141,7 @@ def test_a_raising_callback_is_contained(connect, lab):
     with urllib.request.urlopen(lab.url, timeout=10) as r:
         assert r.status == 200
 
-    del sa.compute, sa.on_slider            # A's session goes on
+    del sa.compute, sa.controls.on_slider   # A's session goes on
     run = sa.run
     a.set_slider("K_p", 45.0)
     a.wait_status(run + 1)

@@ -403,7 +403,7 @@ def test_tune_button_moves_the_slider_in_a_live_session():
             exact = linear.kd_for_critical_damping(a.actuator, a.loop.J_eff, 40.0).value
             # set to the digits the K_d box holds: the box shows the value the model runs
             spec = session.lesson.slider("Kd")
-            kd = round(exact / spec.scale, session._entries["Kd"].decimals) * spec.scale
+            kd = round(exact / spec.scale, session.controls.entries["Kd"].decimals) * spec.scale
             assert math.isclose(kd, exact, rel_tol=1e-4)
             assert math.isclose(session.shown_values["Kd"], kd, rel_tol=1e-12)
             slider = client.find("K_d", "Slider")
