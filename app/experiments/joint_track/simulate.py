@@ -59,10 +59,12 @@ def rest_state(exp: JointTrack, loops, plant, model):
     return None
 
 
-def simulate(exp: JointTrack, loops) -> tuple[SimResult, float]:
-    """Run the arm (t = 0 at the start of the motion): (result, controller µs per step)."""
+def simulate(exp: JointTrack, loops, follow=None) -> tuple[SimResult, float]:
+    """Run the arm (t = 0 at the start of the motion): (result, controller µs per step).
+    follow: (reference, seconds simulated, end of the motion) instead of exp's own motion (a
+    joint reference made elsewhere, e.g. task-track's q*(t) from a Cartesian path)."""
     plant, model = robots(exp)
-    ref, total, t_end = motion(exp)
+    ref, total, t_end = motion(exp) if follow is None else follow
     law = make_law(exp, loops, model, ref, t_end)
     rest = rest_state(exp, loops, plant, model)
     q0, i0 = (np.array(exp.q_from), None) if rest is None else rest[:2]

@@ -1,0 +1,65 @@
+"""task-track, the experiment of chapter II: the end effector follows a Cartesian motion x*(t), a
+straight line or a half circle from a point A to a point B (quintic timing over T_move, then held
+until `duration`, the whole run), under a Cartesian scheme. Scheme "igm", the elementary
+controller of II.2.1: x*(t) → the inverse geometric model on one aspect → q*(t), q̇*, q̈* → the
+chapter-I joint loops (joint-track's laws and gains, voltage or torque mode). It is open loop in
+x: the controller's geometry may carry `l1_error` (m added to link 1's length, the body from
+joint 1 to joint 2, in the controller's geometric model only) and the tip misses x* by it while
+the joint loops see nothing.
+
+This module: what the experiment accepts and the request itself, TaskTrack.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from app.experiments.joint_track.spec import CONTROLLERS as JOINT_LAWS
+from app.experiments.joint_track.spec import MODES, PARAMS as JOINT_PARAMS
+from app.params import ParamSpec
+from app.physics.robot import Robot, load_robot
+
+SCHEMES = ("igm",)
+PATHS = ("line", "circle")
+PER_JOINT = ("Kp", "Kd", "Ki")   # one value, or one per joint
+# every aspect name of the arms' inverse geometric models (app.analysis.kinematics)
+ASPECTS = ("elbow up", "elbow down") + tuple(
+    f"{arm}, {elbow}, {wrist}" for arm in ("right", "left") for elbow in ("elbow up", "elbow down")
+    for wrist in ("no flip", "flip"))
+
+PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
+    *(JOINT_PARAMS[name] for name in ("Kp", "Kd", "Ki")),
+    ParamSpec("T_move", 0.05, 20.0, "s", "duration of the quintic motion along the path (at most duration)"),
+    ParamSpec("l1_error", -0.2, 0.2, "m", "added to link 1's length in the controller's geometric model only"),
+    ParamSpec("threshold", 1e-4, 0.5, "", "σ_min below which a pose is singular (m/rad; PUMA mixed m/rad, rad/rad)"),
+    *(JOINT_PARAMS[name] for name in ("period", "dt", "coulomb")),
+)}
+
+Point = tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class TaskTrack:
+    robot: Robot                         # the robot file's robot: the simulated arm
+    x_from: str | Point                  # A: a pose name (its end-effector position) or x, y, z (m, world)
+    x_to: str | Point                    # B: the same
+    scheme: str = "igm"
+    path: str = "line"
+    joint_law: str = "pd"                # the joint loops' controller (joint-track's)
+    mode: str = "voltage"
+    aspect: str | None = None            # None: the aspect of --from's pose (the home pose's for a point)
+    orientation: str | Point | None = None   # PUMA: a pose name or roll, pitch, yaw (rad); None: see design
+    duration: float = 2.0                # s simulated in all (the motion, then the hold)
+    Kp: float | tuple[float, ...] | None = None
+    Kd: float | tuple[float, ...] | None = None
+    Ki: float | tuple[float, ...] | None = None
+    T_move: float = 1.0
+    l1_error: float = 0.0
+    threshold: float = 1e-2
+    period: float = 1e-3
+    dt: float = 1e-3
+    coulomb: float = 1.0
+
+
+def load(robot: str, **kw) -> TaskTrack:
+    return TaskTrack(robot=load_robot(robot), **kw)
+
