@@ -36,21 +36,21 @@ def add_arguments(run: argparse.ArgumentParser) -> None:
     run.add_argument("--json", action="store_true", help="print one JSON object")
 
 
-def parse_set(items: list[str]) -> dict:
+def parse_set(items: list[str], params=PARAMS, per_joint=PER_JOINT) -> dict:
     """--set values: per-joint names take comma-separated lists, the rest plain floats."""
     plain, out = [], {}
     for item in items:
         name, sep, text = item.partition("=")
         name = name.strip()
-        if sep and name in PER_JOINT and "," in text:
+        if sep and name in per_joint and "," in text:
             try:
                 vals = tuple(float(x) for x in text.split(","))
             except ValueError:
                 raise ParamError(f"{name} must be numbers separated by commas, got {text.strip()!r}") from None
-            out[name] = tuple(PARAMS[name].check(v) for v in vals)
+            out[name] = tuple(params[name].check(v) for v in vals)
         else:
             plain.append(item)
-    out.update(parse_assignments(plain, PARAMS))
+    out.update(parse_assignments(plain, params))
     return out
 
 

@@ -30,7 +30,7 @@ from app.experiments.joint_track.design import resolve as resolve_joints
 from app.experiments.joint_track.spec import JointTrack
 from app.experiments.task_track.model import controller_robot
 from app.experiments.task_track.path import CartesianPath
-from app.experiments.task_track.plan import Plan, matches, plan
+from app.experiments.task_track.plan import ASPECT, Plan, PlanError, matches, plan
 from app.experiments.task_track.spec import ASPECTS, JOINT_LAWS, MODES, PARAMS, PATHS, SCHEMES, TaskTrack
 from app.params import ParamError
 
@@ -112,11 +112,13 @@ def make_path(robot, exp: TaskTrack, A, B) -> CartesianPath:
     return CartesianPath.circle(A, B, exp.T_move, n, np.array([1.0, 0.0, 0.0]))
 
 
-def _same_aspect(robot, q, aspect: str, which: str, name) -> None:
+def _same_aspect(robot, q, aspect: str, which: str, name, path: CartesianPath) -> None:
     own = aspect_of(robot, q)
     if not matches(own, aspect):
-        raise ParamError(f"BEGIN and END are in different aspects: {which} (pose {name!r}) is in the aspect "
-                         f"{own!r}, the IGM runs on {aspect!r}, and no branch of the IGM joins them")
+        s = 0.0 if which == "BEGIN" else 1.0
+        raise PlanError(f"BEGIN and END are in different aspects: {which} (pose {name!r}) is in the aspect "
+                        f"{own!r}, the IGM runs on {aspect!r}, and no branch of the IGM joins them",
+                        ASPECT, s, s * path.T_move, path.A if s == 0 else path.B)
 
 
 def resolve(exp: TaskTrack) -> tuple[TaskTrack, Design]:
@@ -141,10 +143,10 @@ def resolve(exp: TaskTrack) -> tuple[TaskTrack, Design]:
     else:
         _choice("aspect", exp.aspect, aspects(robot))
         aspect = exp.aspect
+    path = make_path(robot, exp, A, B)
     for q, which, name in ((q_from, "BEGIN", exp.x_from), (q_to, "END", exp.x_to)):
         if q is not None:
-            _same_aspect(robot, q, aspect, which, name)
-    path = make_path(robot, exp, A, B)
+            _same_aspect(robot, q, aspect, which, name, path)
     reference = plan(path, controller_robot(robot, float(exp.l1_error)), aspect, R, exp.dt, seed=q_from)
     joints = JointTrack(robot=robot, controller=exp.joint_law, mode=exp.mode, q_from=tuple(reference.q[0]),
                         q_to=tuple(reference.q[-1]), duration=exp.duration, Kp=exp.Kp, Kd=exp.Kd, Ki=exp.Ki,

@@ -92,6 +92,9 @@ def plan(path: CartesianPath, robot, aspect: str, rotation=None, dt: float = 1e-
     t = np.unique(np.append(np.arange(0.0, path.T_move, dt), path.T_move))
     X, Xd, Xdd = path.sample(t)
     Q = np.zeros((t.size, robot.nq))
+    why = _branch(geom, X[-1], rotation, aspect, None)[1]
+    if why is not None and why[0] == WORKSPACE:                       # B itself out of reach: say so first
+        _refuse(path, geom, rotation, aspect, None, None, t[-1], why)
     prev = None if seed is None else np.asarray(seed, float)
     for i, x in enumerate(X):
         q, why = _branch(geom, x, rotation, aspect, prev)
@@ -181,7 +184,7 @@ def _refuse(path, geom, rotation, aspect, prev, t_ok, t_bad, why):
     s = path.s_of(t_bad)
     point = path.sample([t_bad])[0][0]
     xyz = "(" + ", ".join(f"{v:.4f}" for v in point) + ") m"
-    end = "A" if t_ok is None else "B" if s >= 1 - 1e-9 else None
+    end = "A" if s <= 0 else "B" if s >= 1 - 1e-9 else None
     where = f"at s = {s:.4f} of the {path.kind} (t = {t_bad:.4f} s, x = {xyz})"
     if problem == WORKSPACE:
         head = (f"{end} = {xyz} is out of the arm's reach" if end else
