@@ -67,20 +67,27 @@ _TEXTS = ("controller", "mode", "motion", "q_from", "q_to")
 _SCENARIO_POSES = {"start_pose": "q_from", "target_pose": "q_to"}
 
 
+def scenario_values(lesson, values: dict[str, float], texts, params) -> dict:
+    """scenario.fixed, then the slider values: the names in `texts` as they are, the rest checked
+    against `params` (a list of values, one per joint, as a tuple); ParamError for another name."""
+    given = dict(getattr(lesson.scenario, "fixed", {}) or {})
+    given.update(values)
+    kw = {}
+    for name, value in given.items():
+        if name in texts:
+            kw[name] = value
+        elif name in params:
+            kw[name] = tuple(params[name].check(float(v)) for v in value) if isinstance(value, (list, tuple)) \
+                else params[name].check(float(value))
+        else:
+            raise ParamError(f"unknown parameter {name!r}; allowed: {', '.join(params)}")
+    return kw
+
+
 def from_lesson(lesson, values: dict[str, float]) -> JointTrack:
     """The lesson's request at these slider values (SI): scenario.fixed, then the values."""
     sc = lesson.scenario
-    params = dict(getattr(sc, "fixed", {}) or {})
-    params.update(values)
-    kw = {}
-    for name, value in params.items():
-        if name in _TEXTS:
-            kw[name] = value
-        elif name in PARAMS:
-            kw[name] = tuple(PARAMS[name].check(float(v)) for v in value) if isinstance(value, (list, tuple)) \
-                else PARAMS[name].check(float(value))
-        else:
-            raise ParamError(f"unknown parameter {name!r}; allowed: {', '.join(PARAMS)}")
+    kw = scenario_values(lesson, values, _TEXTS, PARAMS)
     kw.setdefault("controller", getattr(sc, "controller", "pd"))
     kw.setdefault("motion", getattr(sc, "reference", "quintic"))
     for field, name in _SCENARIO_POSES.items():

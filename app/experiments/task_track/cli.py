@@ -4,8 +4,6 @@ from __future__ import annotations
 import argparse
 import time
 
-import numpy as np
-
 from app.experiments.joint_track.cli import parse_set
 from app.experiments.task_track.spec import JOINT_LAWS, MODES, PARAMS, PATHS, PER_JOINT, SCHEMES, load
 from app.params import ParamError

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.experiments.base import Quantity
+from app.experiments.joint_track.protocol import Simulation as JointSimulation
+from app.experiments.joint_track.protocol import scenario_values
 from app.experiments.task_track import watch
 from app.experiments.task_track.design import Design, resolve
 from app.experiments.task_track.model import controller_robot, speed_limits
@@ -21,7 +23,6 @@ from app.experiments.task_track.simulate import run_job, tip
 from app.experiments.task_track.spec import PARAMS, PER_JOINT, TaskTrack
 from app.params import ParamError
 from app.physics.robot import load_robot
-from app.physics.simulator import SimResult
 
 
 @dataclass(frozen=True, eq=False)
@@ -48,12 +49,9 @@ class Analysis:
 
 
 @dataclass(frozen=True, eq=False)
-class Simulation:
-    t: np.ndarray
-    q: np.ndarray
-    metrics: dict
-    result: SimResult
-    us_per_step: float
+class Simulation(JointSimulation):
+    """joint-track's (t, q, metrics, result, us_per_step) and the tip against the path."""
+
     x: np.ndarray                    # (N, 3) the simulated tip, m
     x_ref: np.ndarray                # (N, 3) x*(t)
 
@@ -80,17 +78,7 @@ def from_lesson(lesson, values: dict[str, float]) -> TaskTrack:
     """The lesson's request at these slider values (SI): scenario.fixed, then the values;
     scenario.controller is the scheme, scenario.reference the path, start_pose/target_pose A/B."""
     sc = lesson.scenario
-    params = dict(getattr(sc, "fixed", {}) or {})
-    params.update(values)
-    kw = {}
-    for name, value in params.items():
-        if name in _TEXTS:
-            kw[name] = value
-        elif name in PARAMS:
-            kw[name] = tuple(PARAMS[name].check(float(v)) for v in value) if isinstance(value, (list, tuple)) \
-                else PARAMS[name].check(float(value))
-        else:
-            raise ParamError(f"unknown parameter {name!r}; allowed: {', '.join(PARAMS)}")
+    kw = scenario_values(lesson, values, _TEXTS, PARAMS)
     kw.setdefault("scheme", getattr(sc, "controller", "igm"))
     kw.setdefault("path", getattr(sc, "reference", "line"))
     for field, name in (("start_pose", "x_from"), ("target_pose", "x_to")):

@@ -18,6 +18,8 @@ from app.experiments.joint_track.spec import MODES, PARAMS as JOINT_PARAMS
 from app.params import ParamSpec
 from app.physics.robot import Robot, load_robot
 
+__all__ = ["ASPECTS", "JOINT_LAWS", "MODES", "PARAMS", "PATHS", "PER_JOINT", "SCHEMES", "TaskTrack", "load"]
+
 SCHEMES = ("igm",)
 PATHS = ("line", "circle")
 PER_JOINT = ("Kp", "Kd", "Ki")   # one value, or one per joint
