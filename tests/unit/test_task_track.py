@@ -15,7 +15,7 @@ from app.experiments.registry import get
 from app.experiments.task_track import (ASPECT, TYPE, WORKSPACE, CartesianPath, PlanError, analyse, load, resolve,
                                         run_job, simulation)
 from app.experiments.task_track import watch
-from app.experiments.task_track.model import controller_robot, link1_direction, speed_limits
+from app.experiments.task_track.model import controller_robot, speed_limits
 from app.physics.robot import load_robot
 
 PLANAR, PUMA = load_robot("planar2r"), load_robot("puma560")
@@ -150,8 +150,7 @@ def test_l1_error_moves_the_tip_along_link_1_while_the_joints_see_nothing(law):
     a = analyse(load("planar2r", l1_error=d, **kw))
     x_star = a.design.path.sample(res.t)[0]
     x = np.array([planar_fk(q) for q in res.q])
-    u1 = np.array([link1_direction(PLANAR, q) for q in res.q_ref])
-    assert np.allclose(u1[:, 1:], np.column_stack([np.cos(res.q_ref[:, 0]), np.sin(res.q_ref[:, 0])]), atol=1e-12)
+    u1 = np.column_stack([0 * res.t, np.cos(res.q_ref[:, 0]), np.sin(res.q_ref[:, 0])])   # link 1 at q1*
     bound = (L1 + L2) * np.abs(res.error[:, 0]) + L2 * np.abs(res.error[:, 1])
     assert np.all(np.linalg.norm(x_star - x - d * u1, axis=1) <= bound + 1e-9)
     # the joint loops see the same errors (q* moves by up to 0.025 rad, the errors by under 5 %),
@@ -226,6 +225,16 @@ def test_near_the_stretched_singularity_the_joints_are_asked_too_much():
     assert [w["kind"] for w in mn["warnings"]] == ["stretched"] and mf["warnings"] == []
     assert mn["min_sigma"] < 0.01 < mf["min_sigma"]
     assert mn["max_off_path"] > 10 * mf["max_off_path"] and mn["max_off_path"] > 1e-3
+
+
+def test_torque_mode_has_no_speed_limit_of_its_own():
+    """The ideal torque drive has no back-emf: on the same near circle joint 1 reaches the 3.82
+    rad/s asked (the voltage drive stops at its no-load 3.42), only the torque saturates."""
+    a = analyse(load("planar2r", mode="torque", **_top_circle(1e-4)))
+    m = simulation(a).metrics
+    assert m["peak_joint_speed"]["simulated"][0] > 1.05 * a.limit[0]
+    assert m["peak_joint_speed"]["simulated"][0] == pytest.approx(a.peak_speed[0], rel=0.02)
+    assert m["saturated"] and "peak_voltage" not in m
 
 
 def _wrist_crossing(**kw):

@@ -7,7 +7,8 @@ along itself): planar2r's l1 (0.5 m, along the arm at q1), the PUMA's shoulder h
 (app.analysis.kinematics.geometry_of; for the planar arm the same as geometry.perturbed), and its
 pinocchio Jacobian is the controller's J. With the same joint angles the controller's tip and the
 arm's differ by exactly l1_error along link 1: the IGM of the wrong model sends the real tip that
-far from x*, in that direction, whatever the joint loops do.
+far from x*, in that direction, whatever the joint loops do. (A Robot travels to a worker as
+its file: the controller's robot is made where it is used, from the request's l1_error.)
 
 The joint speed limit: the motor's no-load speed at full voltage, where the back-emf and the
 viscous friction take all of v_max (K_m i = B_m θ̇_m, v_max = R i + K_b θ̇_m), brought to the link:
@@ -37,14 +38,6 @@ def controller_robot(robot: Robot, l1_error: float) -> Robot:
     length = float(np.linalg.norm(link.translation))
     model.jointPlacements[2] = pin.SE3(link.rotation.copy(), link.translation * (1 + l1_error / length))
     return replace(robot, model=model)
-
-
-def link1_direction(robot: Robot, q) -> np.ndarray:
-    """The unit world direction of link 1 (joint 1 → joint 2) at q."""
-    data = robot.model.createData()
-    pin.forwardKinematics(robot.model, data, np.asarray(q, float))
-    d = data.oMi[2].translation - data.oMi[1].translation
-    return d / np.linalg.norm(d)
 
 
 def speed_limits(robot: Robot) -> np.ndarray:
