@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.analysis.kinematics.planar import Planar2RGeometry
-from app.analysis.kinematics.reasons import LIMIT, KinematicsError
+from app.analysis.kinematics.reasons import LIMIT, KinematicsError, past_limit
 from app.analysis.kinematics.structure import Geometry, geometry_of
 
 MISS = 1e-9
@@ -93,5 +93,5 @@ def _within_limits(q, lower, upper) -> tuple[np.ndarray, list[str]]:
         if k_lo <= k_hi:
             out[j] = value + 2 * math.pi * min(range(k_lo, k_hi + 1), key=abs)
         else:
-            beyond.append(f"q{j + 1} = {value:.4g} rad outside [{lower[j]:.4g}, {upper[j]:.4g}]")
+            beyond.append(past_limit(j, value, lower[j], upper[j]))
     return out, beyond

@@ -24,6 +24,7 @@ import numpy as np
 import pinocchio as pin
 
 from app.analysis.kinematics import LIMIT, Planar2RGeometry, geometry_of, inverse
+from app.analysis.kinematics.reasons import past_limit
 from app.experiments.task_track.path import CartesianPath
 from app.params import ParamError
 from app.references import Reference
@@ -164,7 +165,7 @@ def _near(q, prev, lower, upper):
     bad = np.flatnonzero((near < lower - 1e-9) | (near > upper + 1e-9))
     if bad.size:
         j = int(bad[0])
-        return None, f"q{j + 1} to {near[j]:.4g} rad, outside [{lower[j]:.4g}, {upper[j]:.4g}]"
+        return None, past_limit(j, near[j], lower[j], upper[j])
     return near, None
 
 
