@@ -109,9 +109,15 @@ def _scenario(doc: _Doc, raw: Any, robot_name: str) -> Scenario:
 
 
 def _pose(doc: _Doc, value: Any, path: str, robot) -> str | tuple[float, ...] | None:
-    """A pose of a scenario: a pose name of the robot file, or nq joint values within the limits."""
+    """A pose of a scenario: a pose name of the robot file, or nq joint values within the limits
+    (task-track: a pose name, or a point x, y, z in m, world frame — its end effector's A or B)."""
     if value is None or (isinstance(value, str) and value in robot.poses):
         return value
+    if doc.etype.name == "task-track":
+        if isinstance(value, list) and len(value) == 3:
+            return tuple(_number(doc, x, f"{path}[{k}]") for k, x in enumerate(value))
+        raise doc.error(path, f"must be a pose of {robot.name} ({', '.join(robot.poses)}) or a point "
+                              f"[x, y, z] in m (world), got {value!r}")
     if isinstance(value, list) and len(value) == robot.nq:
         q = tuple(_number(doc, x, f"{path}[{k}]") for k, x in enumerate(value))
         for k, x in enumerate(q):

@@ -265,6 +265,10 @@ def thinned(n: int, at_most: int = TRACE_POINTS) -> np.ndarray:
     return np.unique(np.linspace(0, n - 1, at_most).round().astype(int))
 
 
+def _finite(P: np.ndarray) -> np.ndarray:
+    return P[np.all(np.isfinite(P), axis=1)]
+
+
 class Trace:
     """The end effector's path over the simulated run (a solid polyline, TRACE_RGB) and the
     reference's path (lighter, dashed: every other segment drawn), thinned to TRACE_POINTS.
@@ -285,10 +289,20 @@ class Trace:
         return pts[np.all(np.isfinite(pts), axis=1)]
 
     def show(self, Q: np.ndarray, Q_ref: np.ndarray | None = None) -> None:
-        self.clear()
         self.indices = thinned(len(Q))
-        self.points = self.path(Q, self.indices)
-        self.ref_points = self.path(Q_ref, self.indices) if Q_ref is not None else np.zeros((0, 3))
+        self._draw(self.path(Q, self.indices),
+                   self.path(Q_ref, self.indices) if Q_ref is not None else np.zeros((0, 3)))
+
+    def show_points(self, X: np.ndarray, X_ref: np.ndarray | None = None) -> None:
+        """The same from the paths themselves (N, 3), e.g. the simulated tip and x*(t) of a
+        Cartesian motion (which FK of q* misses when the controller's model is wrong)."""
+        self.indices = thinned(len(X))
+        self._draw(_finite(np.asarray(X, float)[self.indices]),
+                   np.zeros((0, 3)) if X_ref is None else _finite(np.asarray(X_ref, float)[self.indices]))
+
+    def _draw(self, points: np.ndarray, ref_points: np.ndarray) -> None:
+        self.clear()
+        self.points, self.ref_points = points, ref_points
         if len(self.points) >= 2:
             seg = np.stack([self.points[:-1], self.points[1:]], axis=1)
             self._handles.append(self._scene.add_line_segments(

@@ -220,6 +220,7 @@ class Track:
     Q: np.ndarray
     Q_ref: np.ndarray | None
     label: Callable[[int], str] | None
+    extra: Callable[[int], list] | None = None   # row → more changes for the same frame (ellipsoid, banner)
 
 
 class Replay:
@@ -260,11 +261,14 @@ class Replay:
 
     # --- commands (any thread) -------------------------------------------------------------------
     def play(self, t: np.ndarray, Q: np.ndarray, label: Callable[[int], str] | None = None,
-             Q_ref: np.ndarray | None = None) -> None:
+             Q_ref: np.ndarray | None = None, extra: Callable[[int], list] | None = None) -> None:
+        """extra(i): the changes of other scene or GUI elements that go with row i's pose (sent in
+        the same atomic frame; called on the replay's thread only)."""
         if len(t) == 0:
             return
         with self._lock:
-            self._track = Track(np.asarray(t), np.asarray(Q), None if Q_ref is None else np.asarray(Q_ref), label)
+            self._track = Track(np.asarray(t), np.asarray(Q), None if Q_ref is None else np.asarray(Q_ref), label,
+                                extra)
             self.clock.duration = float(self._track.t[-1])
             self.clock.pause(self._now())
             self.clock.seek(0.0, self._now())
@@ -276,12 +280,14 @@ class Replay:
                 self.controls.set_duration(self.clock.duration)
             self._wake.set()
 
-    def retrack(self, Q: np.ndarray, Q_ref: np.ndarray | None, label: Callable[[int], str] | None) -> None:
+    def retrack(self, Q: np.ndarray, Q_ref: np.ndarray | None, label: Callable[[int], str] | None,
+                extra: Callable[[int], list] | None = None) -> None:
         """The same run shown otherwise (e.g. magnified): new poses, the clock and mode kept."""
         with self._lock:
             if self._track is None:
                 return
-            self._track = Track(self._track.t, np.asarray(Q), None if Q_ref is None else np.asarray(Q_ref), label)
+            self._track = Track(self._track.t, np.asarray(Q), None if Q_ref is None else np.asarray(Q_ref), label,
+                                extra)
             if self.mode == "idle":
                 self._redraw, self._scrubbed = True, False
             self._wake.set()
@@ -434,6 +440,8 @@ class Replay:
         changes = self.arm.changes(tr.Q[i])
         if self.ghost is not None and tr.Q_ref is not None:
             changes += self.ghost.changes(tr.Q_ref[i])
+        more = tr.extra(i) if tr.extra is not None else []
+        changes += more
         if tr.label is not None and with_label and self.arm.label is not None:
             text = tr.label(i)
             if text != self.arm.label.text:
@@ -448,7 +456,7 @@ class Replay:
                 scene.apply(changes)
         else:
             scene.apply(changes)
-        if slider is not None:
+        if slider is not None or more:        # (extra may hold GUI changes: a banner)
             self.gui_sent_at = self._now()
         self.frames += 1
         self.shown = (position, i)

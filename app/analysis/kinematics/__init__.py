@@ -1,9 +1,11 @@
 """Kinematics of the lab's arms (course II.1): FK, the Jacobian and its singular values, the
-singularities by kind, the inverse geometric model with its aspects, the reachable workspace.
+singularities by kind, the inverse geometric model with its aspects, the reachable workspace,
+the velocity (manipulability) ellipsoid.
 
 Pure numerics (no UI). The closed forms take a geometry read from the robot's pinocchio model
 (`geometry_of(robot)`), so a model with a wrong link length is `geometry.perturbed(l1_error=…)`.
 """
+from app.analysis.kinematics.ellipsoid import velocity_ellipsoid
 from app.analysis.kinematics.forward import (ee_pose, jacobian, manipulability, singular_values,
                                              task_jacobian, translational_manipulability)
 from app.analysis.kinematics.inverse import IKResult, Solution, inverse, inverse_of
@@ -19,4 +21,4 @@ __all__ = ["Annulus", "HOLE", "IKResult", "KinematicsError", "LIMIT", "OFF_PLANE
            "Planar2RGeometry", "PumaGeometry", "REASONS", "Singularity", "Solution", "THRESHOLD",
            "annulus", "ee_pose", "geometry_of", "inverse", "inverse_of", "jacobian",
            "manipulability", "reachable", "sample_workspace", "singular_pose", "singular_values",
-           "singularity", "task_jacobian", "translational_manipulability"]
+           "singularity", "task_jacobian", "translational_manipulability", "velocity_ellipsoid"]
