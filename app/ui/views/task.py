@@ -45,7 +45,7 @@ class TaskArmView(ArmView):
         self.ellipsoid = Ellipsoid(ctx.client.scene, self.arm.robot)
         with ctx.controls():
             self.banner = Banner(ctx.client.gui)
-        self._spans: list[Span] = []
+        self.spans: list[Span] = []       # the banner's spans of the run shown
         self._a: Analysis | None = None
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
@@ -55,7 +55,7 @@ class TaskArmView(ArmView):
     def _pose(self, s: Simulation, replace: bool) -> None:
         Q, t = s.q, s.t
         self.trace.show_points(s.x, s.x_ref)
-        spans = warning_spans(self._a, s) if self._a is not None else []
+        spans = self.spans = warning_spans(self._a, s) if self._a is not None else []
 
         def extra(i: int) -> list:
             return self.ellipsoid.changes(Q, i) + self.banner.changes(spans, float(t[i]))

@@ -1,0 +1,57 @@
+"""The task-track lesson in headless Chromium: the arm replays the run, the velocity ellipsoid at
+the tip changes its scale as the arm moves, the singularity banner appears while the replayed
+time is inside the run's warning and leaves after it. Screenshots inside and outside the warning."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from app.headless import browser as B
+
+from .conftest import open_default
+
+LESSON = "task-elementary"
+BANNER = "Near the stretched singularity"
+
+
+def _wait(pred, timeout=15.0, what=""):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        out = pred()
+        if out:
+            return out
+        time.sleep(0.02)
+    raise AssertionError(f"waited {timeout:g} s for {what}")
+
+
+def test_arm_moves_ellipsoid_scales_banner_enters_and_leaves(open_page, lab, screenshot_dir):
+    page, run, session = open_default(open_page, lab, LESSON)
+    view = next(v for v in session.views if hasattr(v, "ellipsoid"))
+    replay, arm, e = view.replay, view.arm, view.ellipsoid
+    # while it plays: the tip moves and the ellipsoid's scale changes with it
+    tips, scales = [], []
+    end = time.monotonic() + 4.0
+    while time.monotonic() < end:
+        tips.append(arm.frame_position("link2").copy())
+        scales.append(e.sent["scale"].copy())
+        time.sleep(0.05)
+    tips, scales = np.array(tips), np.array(scales)
+    assert np.ptp(tips, axis=0).max() > 0.05, "the arm did not move"
+    assert np.ptp(scales[:, 1], axis=0) > 0.01, "the ellipsoid kept its scale"
+    (w,) = view.spans                          # (t, t_end, text) of the run's one warning
+    t_in = 0.5 * (w[0] + w[1])
+    # inside the warning: the banner is on the page, with the kind and σ_min
+    replay.scrub(t_in)
+    _wait(lambda: replay.shown is not None and abs(replay.shown[0] - t_in) < 1e-9, what="the arm at the warning")
+    page.get_by_text(BANNER).first.wait_for(state="visible", timeout=10000)
+    assert "σ_min" in page.get_by_text(BANNER).first.inner_text()
+    flat = e.sent["scale"][1]
+    B.dismiss_notifications(page)
+    page.screenshot(path=str(screenshot_dir / f"{LESSON}-warning.png"))
+    # after it: gone, and the ellipse wider again
+    replay.scrub(w[1] + 0.3)
+    _wait(lambda: replay.shown is not None and abs(replay.shown[0] - (w[1] + 0.3)) < 1e-9, what="the arm after")
+    page.get_by_text(BANNER).first.wait_for(state="hidden", timeout=10000)
+    assert e.sent["scale"][1] > 1.5 * flat
+    page.screenshot(path=str(screenshot_dir / f"{LESSON}-after.png"))
