@@ -10,19 +10,10 @@ import numpy as np
 from app.headless import browser as B
 
 from .conftest import open_default
+from .test_timeline_e2e import _wait
 
 LESSON = "task-elementary"
 BANNER = "Near the stretched singularity"
-
-
-def _wait(pred, timeout=15.0, what=""):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        out = pred()
-        if out:
-            return out
-        time.sleep(0.02)
-    raise AssertionError(f"waited {timeout:g} s for {what}")
 
 
 def test_arm_moves_ellipsoid_scales_banner_enters_and_leaves(open_page, lab, screenshot_dir):

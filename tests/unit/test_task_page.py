@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from app.analysis.kinematics import singular_values, task_jacobian, velocity_ellipsoid
+from app.analysis.kinematics import singular_values, velocity_ellipsoid
 from app.experiments.registry import get
 from app.figures.task import path_error_spec, singularity_banner
 from app.lessons import load_lessons
