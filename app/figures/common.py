@@ -118,12 +118,17 @@ def _bounded(t: np.ndarray, y: np.ndarray, bound: float) -> tuple[np.ndarray, np
     return t[:k], y[:k], True
 
 
+ROUNDING_ZERO = 1e-12   # |x| below this is shown as 0: no quantity of the lab means anything there (SI units)
+
+
 def fmt(x: float | None, digits: int = 3, unit: str = "") -> str:
     """3 significant digits; None → "—", ∞ → "not reached"."""
     if x is None:
         return "—"
     if isinstance(x, float) and math.isinf(x):
         return "not reached"
+    if abs(x) < ROUNDING_ZERO:              # float round-off of a zero (2.6×10⁻¹⁵ m of a tip at B)
+        x = 0.0
     s = f"{x:.{digits}g}"
     if "e" in s:
         mant, exp = s.split("e")

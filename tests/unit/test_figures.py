@@ -249,6 +249,9 @@ def test_fmt_never_prints_nan():
     # thousands are written whole (3 significant digits), a million and more with a power of ten
     assert [figures.fmt(x) for x in (1000.0, 1234.5, -45678.0, 999_499.0, 2.5e6)] == [
         "1000", "1230", "−45700", "999000", "2.5×10⁶"]
+    # float round-off of a zero is a zero; a small number that means something is kept
+    assert figures.fmt(2.61e-15, unit="m") == "0 m" and figures.fmt(-3e-13) == "0"
+    assert figures.fmt(4.2e-9, unit="m") == "4.2×10⁻⁹ m"
     assert json.dumps(figures.fmt(0.0)) == '"0"'
 
 
