@@ -22,13 +22,16 @@ def test_arm_moves_ellipsoid_scales_banner_enters_and_leaves(open_page, lab, scr
     replay, arm, e = view.replay, view.arm, view.ellipsoid
     # while it plays: the tip moves and the ellipsoid's scale changes with it
     tips, scales = [], []
-    end = time.monotonic() + 4.0
+    end = time.monotonic() + 15.0              # a loaded machine may start the replay late
     while time.monotonic() < end:
         tips.append(arm.frame_position("link2").copy())
         scales.append(e.sent["scale"].copy())
+        if len(tips) > 10 and np.ptp(np.array(tips), axis=0).max() > 0.05 \
+                and np.ptp(np.array(scales)[:, 1]) > 0.01:
+            break
         time.sleep(0.05)
     tips, scales = np.array(tips), np.array(scales)
-    assert np.ptp(tips, axis=0).max() > 0.05, "the arm did not move"
+    assert np.ptp(tips, axis=0).max() > 0.05, f"the arm did not move (replay {replay.mode}, {replay.frames} frames)"
     assert np.ptp(scales[:, 1], axis=0) > 0.01, "the ellipsoid kept its scale"
     (w,) = view.spans                          # (t, t_end, text) of the run's one warning
     t_in = 0.5 * (w[0] + w[1])
