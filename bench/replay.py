@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import multiprocessing
-import socket
 import sys
 import time
 from pathlib import Path
@@ -28,15 +27,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from app.headless.browser import free_port  # noqa: E402
 from app.headless.wsclient import LabClient  # noqa: E402
 from app.ui import scene  # noqa: E402
 from app.ui.server import LabServer  # noqa: E402
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def student(url: str, ready, stop, counts) -> None:

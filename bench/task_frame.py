@@ -15,7 +15,6 @@ Prints the mean µs per frame of each, and the extra cost as a ratio of the arm'
 from __future__ import annotations
 
 import argparse
-import socket
 import sys
 import time
 from pathlib import Path
@@ -26,14 +25,10 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 def main() -> None:
     import viser
+
+    from app.headless.browser import free_port
 
     from app.experiments.registry import get
     from app.lessons import load_lessons
@@ -51,7 +46,7 @@ def main() -> None:
     a = etype.analyse(etype.from_lesson(le, le.initial_values()))
     s = etype.simulation(a)
     spans = warning_spans(a, s)
-    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    server = viser.ViserServer(host="127.0.0.1", port=free_port(), verbose=False)
     try:
         arm = scene.ArmScene(server.scene, a.exp.robot, None)
         e = Ellipsoid(server.scene, a.exp.robot)
