@@ -153,12 +153,6 @@ class ArmScene:
         """The scene name of a link's frame."""
         return self._path[link]
 
-    def show(self, q: np.ndarray) -> int:
-        """Pose the links for q; returns how many messages were sent."""
-        changes = self.changes(q)
-        apply(changes)
-        return len(changes)
-
     def changes(self, q: np.ndarray) -> list[tuple[object, str, np.ndarray]]:
         """What posing the links for q sends: (frame, "position" | "wxyz", value) for each local
         position or orientation that changed by more than _MOVED, _TURNED (taken as sent)."""
