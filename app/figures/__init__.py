@@ -4,6 +4,8 @@ an experiment, of the page or of viser (an experiment's adapters, e.g.
 app.experiments.joint_step.plots, turn its analysis into these data).
 
     common         colours, axes, the spec and its JSON, thinning, formatting
+    notes          every chart's notes placed off its data, or under it as a caption
+                   (note_grid: the reference chart they are placed on)
     data           the data drawn: Frame, Run, StepPlot, StructureCompare, LocusPlot, Readout, …
     time_response  step response, the two PD structures, overlays of runs (anti-windup,
                    state-space designs), the ramp's tracking error, the motor's speed step

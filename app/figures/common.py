@@ -17,6 +17,8 @@ import math
 import numpy as np
 import plotly.graph_objects as go
 
+from app.figures import notes
+
 BLUE, ORANGE, GREY, RED, GREEN = "#1f5fbf", "#e8590c", "#868e96", "#d6336c", "#2b8a3e"
 PURPLE = "#7048e8"    # the full motor model (with L) where it is drawn beside the reduced one
 FONT = {"family": "Inter, Segoe UI, Helvetica, Arial, sans-serif", "size": 13, "color": "#222"}
@@ -26,7 +28,9 @@ _AXIS = {"showgrid": True, "gridcolor": "#e9ecef", "zeroline": False, "linecolor
 MAX_POINTS = 500      # samples per drawn curve (the JSON travels on every update)
 
 
-def _spec(data: list[dict], layout: dict) -> dict:
+def _spec(data: list[dict], layout: dict, place_notes: bool = True) -> dict:
+    """The plotly spec of a chart: the house style under `layout`, the notes placed off the data
+    (app.figures.notes; place_notes=False: a diagram, whose notes are its labels)."""
     base = {"template": _TEMPLATE, "font": FONT, "paper_bgcolor": "white", "plot_bgcolor": "white",
             "margin": {"l": 60, "r": 16, "t": 48, "b": 48},
             "legend": {"orientation": "h", "x": 0, "y": 1.0, "yanchor": "bottom", "font": {"size": 12},
@@ -34,7 +38,8 @@ def _spec(data: list[dict], layout: dict) -> dict:
     base.update(layout)
     base["title"] = {"text": layout.get("title", ""), "x": 0.0, "xanchor": "left", "y": 0.985,
                      "yanchor": "top", "font": {"size": 15}}
-    return {"data": data, "layout": base}
+    spec = {"data": data, "layout": base}
+    return notes.place(spec) if place_notes else spec
 
 
 def figure(spec: dict) -> go.Figure:

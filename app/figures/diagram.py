@@ -300,7 +300,7 @@ def block_diagram_spec(st: Structure) -> dict:
     x0, x1 = -0.55, x_end + 0.1
     w_px = TYPICAL_WIDTH - MARGIN["l"] - MARGIN["r"]
     h_px = ASPECT * TYPICAL_WIDTH - MARGIN["t"] - MARGIN["b"]
-    top, bottom = (2.6 if st.gravity_ff else 2.2), Y_FAR - 0.95      # the drawing's extent
+    top, bottom = (2.6 if st.gravity_ff else 2.2), Y_FAR - 1.05      # the drawing's extent (the footnote's line under Y_FAR - 0.62)
     span = max((x1 - x0) * h_px / w_px, top - bottom)
     mid = (top + bottom) / 2
     layout = {
@@ -311,7 +311,7 @@ def block_diagram_spec(st: Structure) -> dict:
         "margin": MARGIN, "dragmode": False,
         "meta": {"structure": st.controller},
     }
-    return _spec([hover], layout)
+    return _spec([hover], layout, place_notes=False)
 
 
 def _lane(cv: _Canvas, start: list[tuple[float, float]], x_sum: float, y: float,

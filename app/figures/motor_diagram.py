@@ -72,4 +72,4 @@ def motor_diagram_spec(act: Actuator, J: float) -> dict:
     junctions = {"type": "scatter", "x": [0.5, 4.9], "y": [y, y], "mode": "markers", "name": "junctions",
                  "marker": {"size": 14, "color": "rgba(0,0,0,0)"}, "hoverinfo": "text",
                  "text": ["v − v_b drives the armature current", "τ_m − r τ_l accelerates the rotor"]}
-    return _spec([junctions], layout)
+    return _spec([junctions], layout, place_notes=False)

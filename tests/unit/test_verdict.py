@@ -185,11 +185,11 @@ def test_the_panel_and_the_locus_show_the_three_verdicts():
     spec = figures.root_locus_spec(plots.locus_plot(a, "Kp"))
     names = {t.get("name") for t in spec["data"]}
     assert {"with L (as simulated)", "jω crossing with L"} <= names
-    note = next(n["text"] for n in spec["layout"]["annotations"] if n["text"].startswith("with L"))
+    note = next(n["text"].replace("<br>", " ") for n in spec["layout"]["annotations"] if n["text"].replace("<br>", " ").startswith("with L"))
     assert "K_p < 95.1" in note and "K_p < 81.1" in note and note.endswith("here stable")
     above = analyse(load("puma560", joint=1, controller="pid", Kp=90, Kd=0.05, Ki=0, J_eff=4.48e-4))
-    note = next(n["text"] for n in figures.root_locus_spec(plots.locus_plot(above, "Kp"))["layout"]["annotations"]
-                if n["text"].startswith("with L"))
+    note = next(n["text"].replace("<br>", " ") for n in figures.root_locus_spec(plots.locus_plot(above, "Kp"))["layout"]["annotations"]
+                if n["text"].replace("<br>", " ").startswith("with L"))
     assert note.endswith("here UNSTABLE")
 
 
@@ -199,7 +199,7 @@ def test_the_readout_and_the_chart_say_why_there_are_no_metrics():
     text = figures.readout(plots.readout(a, s))
     assert "**Simulated robot: unstable: limit cycle through the voltage limit**" in text
     assert "| overshoot [%] | 5.64 | unstable |" in text and "| peak voltage [V] | — | 40 |" in text
-    notes = [n["text"] for n in figures.step_response_spec(plots.step_plot(a, s))["layout"]["annotations"]]
+    notes = [n["text"].replace("<br>", " ") for n in figures.step_response_spec(plots.step_plot(a, s))["layout"]["annotations"]]
     assert any(n == "simulated robot: UNSTABLE — limit cycle through the voltage limit" for n in notes)
 
 

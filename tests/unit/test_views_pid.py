@@ -81,7 +81,7 @@ def test_complex_zeros_have_no_series_form_and_the_page_says_why():
     assert "does not exist" in text and f.refusal in text
     spec = figures.pid_forms_spec(js_designs.pid_forms(a))
     valid(spec)
-    assert any("no series form" in n["text"] for n in spec["layout"]["annotations"])
+    assert any("no series form" in n["text"].replace("<br>", " ") for n in spec["layout"]["annotations"])
     assert joint_step.quantity("ti_td_ratio", a, None) == pytest.approx((5.0 / 300.0) / (0.1 / 5.0), rel=1e-12)
 
 
@@ -257,7 +257,7 @@ def test_same_numbers_gap_is_what_the_figure_says():
     assert gap_deg == pytest.approx(np.max(np.abs(np.degrees(np.angle(W / D)))), rel=1e-9)
     assert gap_db > 1.0                                         # visible: T_d/T_i ≈ 0.19 at these gains
     spec = figures.pid_forms_spec(js_designs.pid_forms(a))
-    assert any(figures.fmt(gap_db) + " dB" in n["text"] for n in spec["layout"]["annotations"])
+    assert any(figures.fmt(gap_db) + " dB" in n["text"].replace("<br>", " ") for n in spec["layout"]["annotations"])
 
 
 def test_a_dropdown_shows_each_option_by_its_name_and_a_lesson_may_rename_them(tmp_path):
