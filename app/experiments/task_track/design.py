@@ -137,6 +137,9 @@ def resolve(exp: TaskTrack) -> tuple[TaskTrack, Design]:
         raise ParamError(f"T_move = {exp.T_move:g} s is longer than the run (duration = {exp.duration:g} s)")
     A, q_from = point(robot, exp.x_from, "A (--from)")
     B, q_to = point(robot, exp.x_to, "B (--to)")
+    for k, name in ((1, "target_y"), (2, "target_z")):
+        if getattr(exp, name) is not None:          # the target moved: B is a point, no named pose
+            B[k], q_to = PARAMS[name].check(float(getattr(exp, name))), None
     R = rotation(robot, exp, q_from)
     if exp.aspect is None:
         aspect = aspect_of(robot, robot.q_home() if q_from is None else q_from)
@@ -154,5 +157,5 @@ def resolve(exp: TaskTrack) -> tuple[TaskTrack, Design]:
     joints, loops = resolve_joints(joints)
     exp = replace(exp, x_from=tuple(A.tolist()), x_to=tuple(B.tolist()), aspect=aspect,
                   orientation=None if R is None else tuple(pin.rpy.matrixToRpy(R).tolist()),
-                  Kp=joints.Kp, Kd=joints.Kd, Ki=joints.Ki)
+                  Kp=joints.Kp, Kd=joints.Kd, Ki=joints.Ki, target_y=float(B[1]), target_z=float(B[2]))
     return exp, Design(path, reference, joints, loops)

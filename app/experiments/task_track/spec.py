@@ -32,6 +32,8 @@ PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     *(JOINT_PARAMS[name] for name in ("Kp", "Kd", "Ki")),
     ParamSpec("T_move", 0.05, 20.0, "s", "duration of the quintic motion along the path (at most duration)"),
     ParamSpec("l1_error", -0.2, 0.2, "m", "added to link 1's length in the controller's geometric model only"),
+    ParamSpec("target_y", -3.0, 3.0, "m", "B's world y, in place of --to's (a lesson's draggable target)"),
+    ParamSpec("target_z", -3.0, 3.0, "m", "B's world z, in place of --to's (a lesson's draggable target)"),
     ParamSpec("threshold", 1e-4, 0.5, "", "σ_min below which a pose is singular (m/rad; PUMA mixed m/rad, rad/rad)"),
     *(JOINT_PARAMS[name] for name in ("period", "dt", "coulomb")),
 )}
@@ -56,6 +58,8 @@ class TaskTrack:
     Ki: float | tuple[float, ...] | None = None
     T_move: float = 1.0
     l1_error: float = 0.0
+    target_y: float | None = None        # B's world y and z in place of x_to's (None: x_to's)
+    target_z: float | None = None
     threshold: float = 1e-2
     period: float = 1e-3
     dt: float = 1e-3

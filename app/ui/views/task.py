@@ -10,10 +10,12 @@ import numpy as np
 
 from app.analysis.kinematics import Planar2RGeometry, geometry_of
 from app.experiments.task_track import Analysis, Simulation
+from app.experiments.task_track.plan import matches
 from app.figures import task as ft
 from app.figures.common import fmt
 from app.ui.banner import Banner, Span
 from app.ui.ellipsoid import Ellipsoid
+from app.ui.task_scene import IgmGhosts, TargetGizmo, WorkspaceBoundary
 from app.ui.views.base import PanelView, PlotView, View, ViewContext
 from app.ui.views.core import ArmView
 
@@ -34,19 +36,41 @@ def warning_spans(a: Analysis, s: Simulation) -> list[Span]:
     return out
 
 
+TARGET_SLIDERS = ("target_y", "target_z")     # the lesson's sliders that the draggable B moves
+
+
 class TaskArmView(ArmView):
     """ArmView for a Cartesian motion: the trace is the simulated tip and x*(t) itself (the
     dashed path), the ghost the arm at q*(t); the velocity ellipsoid rides on the tip and the
     singularity banner shows while the replayed time is inside a warning of the run — both
-    sent in the same frame as the arm's pose (timeline.Replay's `extra`)."""
+    sent in the same frame as the arm's pose (timeline.Replay's `extra`). Still parts: the
+    workspace's boundary, the IGM's solutions for B as labelled ghost arms, and — when the lesson
+    has the sliders target_y, target_z — B as a handle to drag, which moves them."""
 
     def __init__(self, ctx: ViewContext):
         super().__init__(ctx)
-        self.ellipsoid = Ellipsoid(ctx.client.scene, self.arm.robot)
+        robot = self.arm.robot
+        self.ellipsoid = Ellipsoid(ctx.client.scene, robot)
         with ctx.controls():
             self.banner = Banner(ctx.client.gui)
         self.spans: list[Span] = []       # the banner's spans of the run shown
         self._a: Analysis | None = None
+        self.boundary = WorkspaceBoundary(ctx.client.scene, robot)
+        self.ghosts = IgmGhosts(ctx.client.scene, robot)
+        sliders = {s.name for s in ctx.lesson.sliders}
+        self.gizmo = None
+        if set(TARGET_SLIDERS) <= sliders:
+            target = getattr(ctx.lesson.scenario, "target_pose", None)
+            B = robot.ee_position(robot.poses[target]) if isinstance(target, str) else np.asarray(target, float)
+            self.gizmo = TargetGizmo(ctx.client.scene, robot, B,
+                                     lambda p: ctx.set_values({"target_y": float(p[1]), "target_z": float(p[2])}))
+
+    def linear(self, a: Analysis) -> None:
+        B = np.asarray(a.exp.x_to, float)
+        R = None if a.exp.orientation is None else _rotation(a.exp.orientation)
+        self.ghosts.show(B, a.exp.aspect, R, matches=matches)
+        if self.gizmo is not None:
+            self.gizmo.place(B)
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         self._a = a
@@ -69,7 +93,17 @@ class TaskArmView(ArmView):
     def remove(self) -> None:
         self.banner.remove()
         self.ellipsoid.remove()
+        self.boundary.remove()
+        self.ghosts.remove()
+        if self.gizmo is not None:
+            self.gizmo.remove()
         super().remove()
+
+
+def _rotation(rpy) -> np.ndarray:
+    import pinocchio as pin
+
+    return pin.rpy.rpyToMatrix(*map(float, rpy))
 
 
 def _label(s: Simulation) -> Callable[[int], str]:

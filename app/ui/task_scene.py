@@ -1,0 +1,168 @@
+"""What the 3D view of a chapter II page adds to the arm: the reachable workspace's boundary, the
+inverse geometric model's solutions for the target B as ghost arms (one per aspect, labelled),
+and B itself as a draggable target (viser's transform controls, held to the arm's plane for the
+planar arm) that moves the lesson's target sliders.
+"""
+from __future__ import annotations
+
+import functools
+import threading
+from typing import Callable
+
+import numpy as np
+
+from app.analysis.kinematics import Planar2RGeometry, annulus, geometry_of, inverse, sample_workspace
+from app.ui import scene
+
+BOUNDARY_RGB = (120, 130, 150)     # the workspace's boundary: thin grey circles
+BOUNDARY_PX = 1.5
+CIRCLE_POINTS = 120
+TARGET_RGB = (214, 51, 108)        # B: the target's marker
+
+
+def circle(centre, e1, e2, radius: float, n: int = CIRCLE_POINTS) -> np.ndarray:
+    """(n, 2, 3) segments of the circle of `radius` about `centre` in the plane of unit e1, e2."""
+    a = np.linspace(0.0, 2 * np.pi, n + 1)
+    P = np.asarray(centre, float) + radius * (np.outer(np.cos(a), e1) + np.outer(np.sin(a), e2))
+    return np.stack([P[:-1], P[1:]], axis=1)
+
+
+@functools.lru_cache(maxsize=8)
+def _reach(robot) -> tuple[float, float]:
+    w = sample_workspace(robot)
+    return w.r_min, w.r_max
+
+
+def boundary_circles(robot) -> list[tuple[str, np.ndarray]]:
+    """(what, segments) of the workspace's boundary: the planar arm's annulus (its radii under
+    joint 2's limits) in its plane about the shoulder; for the PUMA, the sampled reach r_max about
+    the shoulder, drawn in the horizontal plane and in the vertical plane of the arm's x axis."""
+    geom = geometry_of(robot)
+    if isinstance(geom, Planar2RGeometry):
+        ring = annulus(geom)
+        out = [("outer", circle(geom.shoulder, geom.e1, geom.e2, ring.outer))]
+        if ring.inner > 1e-6:
+            out.append(("inner", circle(geom.shoulder, geom.e1, geom.e2, ring.inner)))
+        return out
+    _, r_max = _reach(robot)
+    c = geom.shoulder
+    return [("reach, horizontal", circle(c, (1.0, 0, 0), (0, 1.0, 0), r_max)),
+            ("reach, vertical", circle(c, (1.0, 0, 0), (0, 0, 1.0), r_max))]
+
+
+class WorkspaceBoundary:
+    def __init__(self, sc, robot, root: str = "/armlab/workspace"):
+        self._handles = [sc.add_line_segments(f"{root}/{what.replace(', ', '-')}", seg.astype(np.float32),
+                                              BOUNDARY_RGB, thickness=BOUNDARY_PX, thickness_units="screen")
+                         for what, seg in boundary_circles(robot)]
+
+    def remove(self) -> None:
+        for h in self._handles:
+            try:
+                h.remove()
+            except Exception:  # the client may already be gone
+                pass
+        self._handles.clear()
+
+
+def igm_poses(robot, B, rotation=None) -> list[tuple[str, np.ndarray, bool]]:
+    """(aspect, q, within the joint limits) of every IGM solution for the tip at B."""
+    res = inverse(geometry_of(robot), B, rotation)
+    return [(s.aspect, np.asarray(s.q, float), bool(s.usable)) for s in res.solutions]
+
+
+class IgmGhosts:
+    """The arm at each IGM solution for B, translucent, each with its aspect as a label (the one the
+    controller's IGM runs on marked, a solution beyond a joint limit said so). Re-made only when B
+    or the aspect changed."""
+
+    def __init__(self, sc, robot, root: str = "/armlab/igm"):
+        self._scene, self.robot, self.root = sc, robot, root
+        self._arms: list[scene.ArmScene] = []
+        self._labels: list = []
+        self.shown: tuple | None = None          # (B, aspect) shown
+        self.labels: list[str] = []
+
+    def show(self, B, aspect: str, rotation=None, matches: Callable[[str, str], bool] = str.__eq__) -> None:
+        key = (tuple(np.round(np.asarray(B, float), 9)), aspect)
+        if key == self.shown:
+            return
+        self.clear()
+        self.shown = key
+        for k, (name, q, usable) in enumerate(igm_poses(self.robot, B, rotation)):
+            arm = scene.ArmScene(self._scene, self.robot, None, root=f"{self.root}/{k}", ghost=True)
+            scene.apply(arm.changes(q))
+            self._arms.append(arm)
+            text = name + (" · the IGM's branch" if matches(name, aspect) else "") + \
+                ("" if usable else " · beyond a joint limit")
+            elbow = self.robot.fk(q)[len(self.robot.fk(q)) // 2][1][:3, 3]
+            self.labels.append(text)
+            self._labels.append(self._scene.add_label(f"{self.root}/{k}-label", text, position=tuple(elbow),
+                                                      font_screen_scale=0.9, anchor="bottom-center"))
+
+    def clear(self) -> None:
+        for h in self._labels + self._arms:
+            try:
+                h.remove()
+            except Exception:  # the client may already be gone
+                pass
+        self._arms.clear()
+        self._labels.clear()
+        self.labels = []
+        self.shown = None
+
+    remove = clear
+
+
+class TargetGizmo:
+    """B as a handle the student drags: viser's transform controls without rotations, their free
+    axes those of the arm's plane for the planar arm (world y, z for planar2r). When a drag ends,
+    `on_moved(B)` gets the new point (world, m); `place(B)` moves the handle when B changed
+    otherwise (a slider), unless a drag is under way."""
+
+    def __init__(self, sc, robot, B, on_moved: Callable[[np.ndarray], None], root: str = "/armlab/target"):
+        geom = geometry_of(robot)
+        planar = isinstance(geom, Planar2RGeometry)
+        self.plane = (np.asarray(geom.axis, float), np.asarray(geom.base, float)) if planar else None
+        active = tuple(abs(float(a)) < 0.5 for a in geom.axis) if planar else (True,) * 3
+        self._lock = threading.Lock()
+        self.dragging = False
+        self.handle = sc.add_transform_controls(root, scale=0.18, position=tuple(np.asarray(B, float)),
+                                                active_axes=active, disable_rotations=True, disable_sliders=False,
+                                                depth_test=False)
+        self.marker = sc.add_icosphere(f"{root}/marker", radius=0.018, color=TARGET_RGB, cast_shadow=False,
+                                       receive_shadow=False)
+        self._on_moved = on_moved
+
+        @self.handle.on_drag_start
+        def _(event) -> None:
+            with self._lock:
+                self.dragging = True
+
+        @self.handle.on_drag_end
+        def _(event) -> None:
+            with self._lock:
+                self.dragging = False
+            self._on_moved(self.point(self.handle.position))
+
+    def point(self, position) -> np.ndarray:
+        """The handle's position, onto the arm's plane for the planar arm."""
+        p = np.asarray(position, float)
+        if self.plane is not None:
+            n, base = self.plane
+            p = p - float((p - base) @ n) * n
+        return p
+
+    def place(self, B) -> None:
+        with self._lock:
+            if self.dragging:
+                return
+            if not np.allclose(self.handle.position, B, atol=1e-6):
+                self.handle.position = tuple(float(v) for v in B)
+
+    def remove(self) -> None:
+        for h in (self.marker, self.handle):
+            try:
+                h.remove()
+            except Exception:  # the client may already be gone
+                pass
