@@ -1,11 +1,11 @@
 """The experiment types by name (`scenario.experiment` in a lesson, the word after `armlab run`)."""
 from __future__ import annotations
 
-from app.experiments import joint_step, joint_track, task_track
+from app.experiments import arm_pose, joint_step, joint_track, task_track
 from app.experiments.base import ExperimentType
 from app.params import ParamError
 
-TYPES: dict[str, ExperimentType] = {t.name: t for t in (joint_step.TYPE, joint_track.TYPE, task_track.TYPE)}
+TYPES: dict[str, ExperimentType] = {t.name: t for t in (joint_step.TYPE, joint_track.TYPE, task_track.TYPE, arm_pose.TYPE)}
 
 
 def get(name: str) -> ExperimentType:

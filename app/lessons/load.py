@@ -98,8 +98,8 @@ def _scenario(doc: _Doc, raw: Any, robot_name: str) -> Scenario:
             raise doc.error("scenario.target_pose", f"reference 'pose' needs target_pose, one of the poses of "
                                                     f"{robot.name}: {', '.join(robot.poses)} (and only it); got {pose!r}")
     else:
-        pose = _pose(doc, pose, "scenario.target_pose", robot)
-    start = _pose(doc, s.get("start_pose"), "scenario.start_pose", robot)
+        pose = _pose(doc, pose, "scenario.target_pose", robot, point=doc.etype.name in ("task-track", "arm-pose"))
+    start = _pose(doc, s.get("start_pose"), "scenario.start_pose", robot, point=doc.etype.name == "task-track")
     joints = s.get("joints") or []
     if not isinstance(joints, list) or any(isinstance(j, bool) or not isinstance(j, int) or not 1 <= j <= robot.nq
                                            for j in joints) or len(set(joints)) != len(joints):
@@ -108,12 +108,13 @@ def _scenario(doc: _Doc, raw: Any, robot_name: str) -> Scenario:
                     tuple(joints))
 
 
-def _pose(doc: _Doc, value: Any, path: str, robot) -> str | tuple[float, ...] | None:
+def _pose(doc: _Doc, value: Any, path: str, robot, point: bool = False) -> str | tuple[float, ...] | None:
     """A pose of a scenario: a pose name of the robot file, or nq joint values within the limits
-    (task-track: a pose name, or a point x, y, z in m, world frame — its end effector's A or B)."""
+    (point=True: a pose name, or a point x, y, z in m, world frame — task-track's A and B,
+    arm-pose's target B)."""
     if value is None or (isinstance(value, str) and value in robot.poses):
         return value
-    if doc.etype.name == "task-track":
+    if point:
         if isinstance(value, list) and len(value) == 3:
             return tuple(_number(doc, x, f"{path}[{k}]") for k, x in enumerate(value))
         raise doc.error(path, f"must be a pose of {robot.name} ({', '.join(robot.poses)}) or a point "

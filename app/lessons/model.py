@@ -14,7 +14,7 @@ VIEW_NAMES += ("motor_speed_step", "motor_bode", "motor_diagram", "motor_readout
 VIEW_NAMES += ("structure_compare", "pole_zero", "voltage", "voltage_filter", "routh", "actions", "error_vs_gain", "ramp_error")
 VIEW_NAMES += ("block_diagram", "tracking_error", "xi2_parts", "table_error", "track_readout", "ziegler_nichols", "ramp_laws", "pd_lead", "friction",
                "joint_data")
-VIEW_NAMES += ("task_arm", "path_error", "task_readout")
+VIEW_NAMES += ("task_arm", "path_error", "task_readout", "pose_arm", "sigma_q2", "pose_readout")
 
 # Buttons a lesson may offer (`actions:`, shown by the view "actions"), each with the sliders it
 # sets; app/ui/views/pd.py ACTION_RULES implements exactly these (a unit test checks).

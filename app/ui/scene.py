@@ -221,6 +221,16 @@ class ArmScene:
         self._frames.clear()
 
 
+def remove_all(handles: list) -> None:
+    """Remove scene elements (or ArmScenes) in order, those of a client already gone too; empties the list."""
+    for h in handles:
+        try:
+            h.remove()
+        except Exception:  # the client may already be gone
+            pass
+    handles.clear()
+
+
 def apply(changes: list[tuple[object, str, object]]) -> None:
     """Send (handle, property, value) changes, in order."""
     for handle, prop, value in changes:
@@ -311,12 +321,7 @@ class Trace:
                     thickness_units="screen"))
 
     def clear(self) -> None:
-        for h in self._handles:
-            try:
-                h.remove()
-            except Exception:  # the client may already be gone
-                pass
-        self._handles.clear()
+        remove_all(self._handles)
 
     def remove(self) -> None:
         self.clear()

@@ -57,12 +57,7 @@ class WorkspaceBoundary:
                          for what, seg in boundary_circles(robot)]
 
     def remove(self) -> None:
-        for h in self._handles:
-            try:
-                h.remove()
-            except Exception:  # the client may already be gone
-                pass
-        self._handles.clear()
+        scene.remove_all(self._handles)
 
 
 def igm_poses(robot, B, rotation=None) -> list[tuple[str, np.ndarray, bool]]:
@@ -101,13 +96,8 @@ class IgmGhosts:
                                                       font_screen_scale=0.9, anchor="bottom-center"))
 
     def clear(self) -> None:
-        for h in self._labels + self._arms:
-            try:
-                h.remove()
-            except Exception:  # the client may already be gone
-                pass
-        self._arms.clear()
-        self._labels.clear()
+        scene.remove_all(self._labels)
+        scene.remove_all(self._arms)
         self.labels = []
         self.shown = None
 
@@ -161,8 +151,4 @@ class TargetGizmo:
                 self.handle.position = tuple(float(v) for v in B)
 
     def remove(self) -> None:
-        for h in (self.marker, self.handle):
-            try:
-                h.remove()
-            except Exception:  # the client may already be gone
-                pass
+        scene.remove_all([self.marker, self.handle])

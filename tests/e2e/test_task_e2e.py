@@ -49,3 +49,32 @@ def test_arm_moves_ellipsoid_scales_banner_enters_and_leaves(open_page, lab, scr
     page.get_by_text(BANNER).first.wait_for(state="hidden", timeout=10000)
     assert e.sent["scale"][1] > 1.5 * flat
     page.screenshot(path=str(screenshot_dir / f"{LESSON}-after.png"))
+
+
+def test_workspace_ghosts_and_a_dropped_target(open_page, lab, screenshot_dir):
+    """The boundary circles, the IGM's two ghost arms at B with their aspect labels, the target's
+    handle; B dropped elsewhere (the handle's drag-end, as viser reports it) moves the sliders and
+    the ghosts; B dropped out of reach is refused with the reason on the page."""
+    page, run, session = open_default(open_page, lab, LESSON)
+    view = next(v for v in session.views if getattr(v, "gizmo", None) is not None)
+    tree = B.scene_node_types(page)
+    for node in ("/armlab/workspace/outer", "/armlab/workspace/inner", "/armlab/igm/0", "/armlab/igm/1",
+                 "/armlab/target"):
+        assert node in tree, f"{node} is not in the scene: {sorted(n for n in tree if n.startswith('/armlab/'))}"
+    assert sorted(view.ghosts.labels) == ["elbow down", "elbow up · the IGM's branch"]
+    page.get_by_text("elbow up · the IGM's branch").first.wait_for(state="attached", timeout=10000)
+    B.dismiss_notifications(page)
+    page.screenshot(path=str(screenshot_dir / f"{LESSON}-target.png"))
+
+    g = view.gizmo
+    g.handle.position = (0.0, 0.25, 1.2)
+    g.handle_drop = g.point(g.handle.position)
+    g._on_moved(g.handle_drop)                     # what the drag's end calls
+    run = B.wait_ready(page, run=run + 1)
+    assert session.controls.values["target_y"] == 0.25 and session.controls.values["target_z"] == 1.2
+    assert view.ghosts.shown[0] == (0.0, 0.25, 1.2)
+    assert page.get_by_role("textbox", name="B's y (world) [m]").input_value() in ("0.25", "0.250")
+
+    g._on_moved(np.array([0.0, 0.9, 1.6]))         # out of reach
+    page.get_by_text("out of the arm's reach").first.wait_for(state="visible", timeout=20000)
+    assert "outside the outer boundary" in page.inner_text("body")

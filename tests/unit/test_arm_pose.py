@@ -1,0 +1,112 @@
+"""arm-pose (app/experiments/arm_pose) and the II.1 lesson workspace-planar against the planar 2R's
+closed forms: J = [[−l1 s1 − l2 s12, −l2 s12], [l1 c1 + l2 c12, l2 c12]] in the arm's (y, z)
+plane, σ1 σ2 = l1 l2 |sin q2|, the tip's reach √(l1² + l2² + 2 l1 l2 cos q2); each exercise passed
+by the understanding it asks for and failed just beside it; the CLI's JSON and its refusals."""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from app.experiments.arm_pose import analyse, load
+from app.experiments.arm_pose.protocol import warning_q2
+from app.physics.robot import load_robot
+from exercise_probe import passes
+
+L1, L2 = 0.5, 0.4
+SHOULDER = np.array([0.0, 0.0, 0.7])
+PLANAR = load_robot("planar2r")
+
+
+def closed_form_J(q1: float, q2: float) -> np.ndarray:
+    """The tip's (y, z) velocity against (q̇1, q̇2), angles from the plane's y axis."""
+    s1, c1, s12, c12 = math.sin(q1), math.cos(q1), math.sin(q1 + q2), math.cos(q1 + q2)
+    return np.array([[-L1 * s1 - L2 * s12, -L2 * s12], [L1 * c1 + L2 * c12, L2 * c12]])
+
+
+@pytest.mark.parametrize("q", [(0.3, -1.0), (-2.0, 0.4), (1.1, 2.5), (0.0, 1e-3)])
+def test_pose_analysis_is_the_closed_form(q):
+    a = analyse(load("planar2r", q=q))
+    assert np.allclose(a.sigma, np.linalg.svd(closed_form_J(*q), compute_uv=False), atol=1e-12)
+    assert a.manipulability == pytest.approx(L1 * L2 * abs(math.sin(q[1])), abs=1e-12)
+    assert np.linalg.norm(a.x - SHOULDER) == pytest.approx(math.sqrt(L1**2 + L2**2 + 2 * L1 * L2 * math.cos(q[1])))
+    assert (a.singular is not None) == (a.sigma_min < a.exp.threshold)
+    assert a.aspect == ("elbow up" if q[1] < 0 else "elbow down") or a.singular is not None
+
+
+def test_igm_of_b_gives_both_aspects_each_at_b():
+    a = analyse(load("planar2r", q=(0.3, -1.0), target=(0.0, 0.45, 1.3)))
+    sols = {s.aspect: s.q for s in a.ik.solutions}
+    assert set(sols) == {"elbow up", "elbow down"}
+    for q in sols.values():
+        assert np.allclose(PLANAR.ee_position(q), a.B, atol=1e-9)
+    assert sols["elbow up"][1] == pytest.approx(-sols["elbow down"][1])
+
+
+def test_out_of_reach_reasons_and_limits():
+    hole = analyse(load("planar2r", target=(0.0, 0.1, 0.75)))
+    assert hole.ik.reason == "inside the hole" and np.linalg.norm(hole.B - SHOULDER) < 0.1847
+    far = analyse(load("planar2r", target=(0.0, 0.9, 1.6)))
+    assert far.ik.reason == "outside the outer boundary"
+    with pytest.raises(Exception, match="beyond joint 2's limits"):
+        analyse(load("planar2r", q=(0.0, 3.0)))
+
+
+def test_warning_q2_against_an_independent_bisection():
+    def smin(q2):
+        return np.linalg.svd(closed_form_J(0.0, q2), compute_uv=False)[-1]
+    lo, hi = 0.0, math.pi / 2
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if smin(mid) < 0.05 else (lo, mid)
+    assert warning_q2(PLANAR, 0.05) == pytest.approx(lo, abs=1e-9)
+    assert warning_q2(load_robot("puma560"), 0.05) is None
+
+
+LESSON = "workspace-planar"
+
+
+def test_ex1_the_hole_passes_inside_the_inner_circle_only():
+    assert passes(LESSON, 0, target_y=0.1, target_z=0.75)        # 0.11 m from the shoulder
+    assert not passes(LESSON, 0, target_y=0.1, target_z=0.95)    # 0.27 m: in the ring
+
+
+def test_ex2_the_largest_manipulability_is_at_a_right_angle():
+    assert passes(LESSON, 1, q2=math.pi / 2) and passes(LESSON, 1, q2=-1.5)
+    assert not passes(LESSON, 1, q2=1.4)                         # w = 0.2 sin 1.4 = 0.197
+
+
+def test_ex3_the_other_aspect_is_the_other_igm_solution():
+    B = np.array([0.0, 0.78, 0.59])
+    sols = {s.aspect: s.q for s in analyse(load("planar2r", target=tuple(B))).ik.solutions}
+    down = np.round(sols["elbow down"], 3)
+    assert passes(LESSON, 2, q1=float(down[0]), q2=float(down[1]))
+    up = np.round(sols["elbow up"], 3)
+    assert not passes(LESSON, 2, q1=float(up[0]), q2=float(up[1]))   # at B, but elbow up
+    assert not passes(LESSON, 2, q1=float(down[0]) + 0.01, q2=float(down[1]))   # elbow down, 5 mm off
+
+
+def test_ex4_the_warnings_edge_is_typed():
+    edge = warning_q2(PLANAR, 0.05)
+    assert 0.2 < edge < 0.3
+    assert passes(LESSON, 3, answer=edge + 0.005)
+    assert not passes(LESSON, 3, answer=edge + 0.02)
+
+
+def run_cli(*args) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "app.cli", "run", "arm-pose", *args], capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_cli_json_and_refusals():
+    p = run_cli("--robot", "planar2r", "--q=0.3,0", "--target", "0,0.05,0.72", "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["singularity"]["kind"] == "stretched" and out["singularity"]["sigma_min"] < 1e-12
+    assert out["target"]["reachable"] is False and out["target"]["reason"] == "inside the hole"
+    p = run_cli("--robot", "planar2r", "--q=0,3")
+    assert p.returncode == 2 and "beyond joint 2's limits" in p.stderr
