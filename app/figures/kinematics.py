@@ -15,11 +15,11 @@ def sigma_against_q2_spec(q2: np.ndarray, sigma: np.ndarray, w: np.ndarray, q2_n
     the threshold of the singularity warning, joint 2's limits, the current pose marked."""
     deg = np.degrees(np.asarray(q2, float))
     data = [
-        {"type": "scatter", "x": deg, "y": sigma[:, 0], "mode": "lines", "name": "σ₁ (largest)",
+        {"type": "scatter", "x": deg, "y": sigma[:, 0], "mode": "lines", "name": "σ₁",
          "line": {"color": BLUE, "width": 2}},
         {"type": "scatter", "x": deg, "y": sigma[:, 1], "mode": "lines", "name": "σ₂ = σ_min",
          "line": {"color": ORANGE, "width": 2}},
-        {"type": "scatter", "x": deg, "y": w, "mode": "lines", "name": "w = σ₁σ₂ = l₁l₂|sin q₂|",
+        {"type": "scatter", "x": deg, "y": w, "mode": "lines", "name": "w = σ₁σ₂",
          "line": {"color": GREEN, "width": 2, "dash": "dash"}},
         {"type": "scatter", "x": [float(np.degrees(q2_now))] * 3, "y": [float(sigma_now[0]), float(sigma_now[1]), w_now],
          "mode": "markers", "name": "this pose", "marker": {"symbol": "diamond", "size": 10, "color": RED}},
@@ -28,15 +28,14 @@ def sigma_against_q2_spec(q2: np.ndarray, sigma: np.ndarray, w: np.ndarray, q2_n
                "line": {"color": RED, "width": 1, "dash": "dot"}}]
     shapes += [{"type": "line", "xref": "x", "yref": "paper", "x0": float(np.degrees(v)), "x1": float(np.degrees(v)),
                 "y0": 0, "y1": 1, "line": {"color": GREY, "width": 1, "dash": "dot"}} for v in limits]
-    notes = [{"text": f"warning below σ_min = {fmt(threshold)} m/rad", "xref": "paper", "yref": "y", "x": 0.5,
-              "y": threshold, "xanchor": "center", "yanchor": "bottom", "showarrow": False,
-              "font": {"size": 11, "color": RED}}]
+    data.append({"type": "scatter", "x": [None], "y": [None], "mode": "lines",
+                 "name": f"warning: σ_min < {fmt(threshold)}", "line": {"color": RED, "width": 1, "dash": "dot"}})
     top = 1.08 * float(max(np.max(sigma), np.max(w)))
     lo, hi = (float(np.degrees(v)) for v in limits)
     layout = {"title": "Singular values and manipulability against q₂ (q₁ plays no part)",
               "xaxis": _axis("q₂ [deg]", range=[lo - 5, hi + 5]), "yaxis": _axis("σ [m/rad] · w [m²/rad²]",
                                                                                range=[0, top]),
-              "shapes": shapes, "annotations": notes, "margin": {"l": 62, "r": 16, "t": 70, "b": 46}}
+              "shapes": shapes, "margin": {"l": 62, "r": 16, "t": 84, "b": 46}}
     return _spec(data, layout)
 
 

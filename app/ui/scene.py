@@ -70,11 +70,13 @@ class ArmScene:
     shadows, lights, joint ring or label: the arm at its reference pose, beside the real one."""
 
     def __init__(self, scene, robot: Robot, joint: int | None, root: str = "/armlab/arm",
-                 visits: tuple[np.ndarray, ...] = (), ghost: bool = False):
+                 visits: tuple[np.ndarray, ...] = (), ghost: bool = False, facing=None):
         """joint: the 0-based joint that gets the orange ring (None: no ring). visits: other
         poses the motion reaches (e.g. a lesson's target pose): the camera frames them too, so
-        that the arm stays in view all along."""
+        that the arm stays in view all along. facing: the direction the camera looks from (world,
+        towards the arm; None: frame_camera's front-right view)."""
         self.robot, self.joint, self.root, self.ghost = robot, joint, root, ghost
+        self.facing = None if facing is None else np.asarray(facing, float)
         self._visits = visits
         self._scene = scene
         self._handles = []
@@ -251,12 +253,13 @@ def link_parents(robot: Robot, links: list[str]) -> dict[str, str | None]:
     return parents
 
 
-def frame_camera(camera, centre: np.ndarray, radius: float, fov: float, aspect: float) -> None:
-    """Point a client's camera at the arm from the front-right, far enough for a sphere of
-    `radius` to fit the viewport's narrower side (fov: vertical, rad; aspect: width/height)."""
+def frame_camera(camera, centre: np.ndarray, radius: float, fov: float, aspect: float, direction=None) -> None:
+    """Point a client's camera at the arm from the front-right (or from `direction`), far enough
+    for a sphere of `radius` to fit the viewport's narrower side (fov: vertical, rad; aspect:
+    width/height)."""
     half = min(fov / 2, math.atan(math.tan(fov / 2) * aspect))  # a portrait viewport is narrower
     dist = 0.95 * radius / math.sin(half)
-    direction = np.array([0.95, -1.25, 0.55])
+    direction = np.array([0.95, -1.25, 0.55]) if direction is None else np.array(direction, float)
     direction /= np.linalg.norm(direction)
     camera.position = tuple(centre + dist * direction)   # position first: it drags look_at along
     camera.look_at = tuple(centre)

@@ -378,7 +378,7 @@ class Session:
         if w > docked + 200:               # the size before the panels docked
             w -= docked
         centre, radius = arm.extent()
-        scene.frame_camera(cam, centre, radius, fov, max(0.3, w / max(h, 1)))
+        scene.frame_camera(cam, centre, radius, fov, max(0.3, w / max(h, 1)), getattr(arm, "facing", None))
 
     def _camera_moved(self, cam) -> None:
         framed = self._framed

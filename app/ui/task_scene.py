@@ -18,6 +18,12 @@ BOUNDARY_RGB = (120, 130, 150)     # the workspace's boundary: thin grey circles
 BOUNDARY_PX = 1.5
 CIRCLE_POINTS = 120
 TARGET_RGB = (214, 51, 108)        # B: the target's marker
+TARGET_SLIDERS = ("target_x", "target_y", "target_z")   # a lesson's sliders that the draggable B moves
+
+
+def target_values(point, names) -> dict[str, float]:
+    """The sliders among `names` that a dropped B at `point` (world, m) sets."""
+    return {name: float(point["xyz".index(name[-1])]) for name in names if name in TARGET_SLIDERS}
 
 
 def circle(centre, e1, e2, radius: float, n: int = CIRCLE_POINTS) -> np.ndarray:
@@ -84,15 +90,19 @@ class IgmGhosts:
             return
         self.clear()
         self.shown = key
+        at: dict[tuple, list[str]] = {}              # solutions that differ only at the wrist share a label
         for k, (name, q, usable) in enumerate(igm_poses(self.robot, B, rotation)):
             arm = scene.ArmScene(self._scene, self.robot, None, root=f"{self.root}/{k}", ghost=True)
             scene.apply(arm.changes(q))
             self._arms.append(arm)
             text = name + (" · the IGM's branch" if matches(name, aspect) else "") + \
                 ("" if usable else " · beyond a joint limit")
-            elbow = self.robot.fk(q)[len(self.robot.fk(q)) // 2][1][:3, 3]
+            # at the middle of the last link: the forearm (planar), the wrist (PUMA: a flip shares it)
+            where = (self.robot.fk(q)[-1][1][:3, 3] + self.robot.ee_position(q)) / 2
             self.labels.append(text)
-            self._labels.append(self._scene.add_label(f"{self.root}/{k}-label", text, position=tuple(elbow),
+            at.setdefault(tuple(np.round(where, 4)), []).append(text)
+        for k, (where, texts) in enumerate(at.items()):
+            self._labels.append(self._scene.add_label(f"{self.root}/label-{k}", "\n".join(texts), position=where,
                                                       font_screen_scale=0.9, anchor="bottom-center"))
 
     def clear(self) -> None:
@@ -106,7 +116,8 @@ class IgmGhosts:
 
 class TargetGizmo:
     """B as a handle the student drags: viser's transform controls without rotations, their free
-    axes those of the arm's plane for the planar arm (world y, z for planar2r). When a drag ends,
+    axes those of the arm's plane for the planar arm (world y, z for planar2r). When a drag ends
+    (viser's on_update with event.phase "end"),
     `on_moved(B)` gets the new point (world, m); `place(B)` moves the handle when B changed
     otherwise (a slider), unless a drag is under way."""
 
@@ -124,16 +135,20 @@ class TargetGizmo:
                                        receive_shadow=False)
         self._on_moved = on_moved
 
-        @self.handle.on_drag_start
-        def _(event) -> None:
-            with self._lock:
-                self.dragging = True
+        @self.handle.on_update
+        def _(event) -> None:                       # phases "start", "update" (each move), "end"
+            phase = getattr(event, "phase", "update")
+            if phase == "start":
+                with self._lock:
+                    self.dragging = True
+            elif phase == "end":
+                self.drop(self.handle.position)
 
-        @self.handle.on_drag_end
-        def _(event) -> None:
-            with self._lock:
-                self.dragging = False
-            self._on_moved(self.point(self.handle.position))
+    def drop(self, position) -> None:
+        """What the end of a drag does: B taken at `position` (onto the plane), on_moved called."""
+        with self._lock:
+            self.dragging = False
+        self._on_moved(self.point(position))
 
     def point(self, position) -> np.ndarray:
         """The handle's position, onto the arm's plane for the planar arm."""

@@ -4,7 +4,6 @@ is stretched (and gone when it is not); B dropped into the hole, refused by the 
 reason. Screenshots of the page, stretched and with B in the hole."""
 from __future__ import annotations
 
-import numpy as np
 
 from app.headless import browser as B
 
@@ -38,7 +37,7 @@ def test_pose_page_banner_ghosts_and_the_hole(open_page, lab, screenshot_dir):
     run = B.wait_ready(page, run=run + 1)
     page.get_by_text(BANNER).first.wait_for(state="hidden", timeout=10000)
 
-    view.gizmo._on_moved(np.array([0.0, 0.1, 0.75]))               # what the drag's end calls
+    view.gizmo.drop((0.0, 0.1, 0.75))                              # what the drag's end calls
     run = B.wait_ready(page, run=run + 1)
     page.get_by_text("out of reach, inside the hole").first.wait_for(state="visible", timeout=10000)
     assert session.controls.values["target_y"] == 0.1 and session.controls.values["target_z"] == 0.75

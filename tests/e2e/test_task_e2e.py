@@ -62,19 +62,20 @@ def test_workspace_ghosts_and_a_dropped_target(open_page, lab, screenshot_dir):
                  "/armlab/target"):
         assert node in tree, f"{node} is not in the scene: {sorted(n for n in tree if n.startswith('/armlab/'))}"
     assert sorted(view.ghosts.labels) == ["elbow down", "elbow up · the IGM's branch"]
-    page.get_by_text("elbow up · the IGM's branch").first.wait_for(state="attached", timeout=10000)
     B.dismiss_notifications(page)
     page.screenshot(path=str(screenshot_dir / f"{LESSON}-target.png"))
 
     g = view.gizmo
     g.handle.position = (0.0, 0.25, 1.2)
-    g.handle_drop = g.point(g.handle.position)
-    g._on_moved(g.handle_drop)                     # what the drag's end calls
+    g.drop(g.handle.position)                      # what the drag's end calls
     run = B.wait_ready(page, run=run + 1)
     assert session.controls.values["target_y"] == 0.25 and session.controls.values["target_z"] == 1.2
     assert view.ghosts.shown[0] == (0.0, 0.25, 1.2)
-    assert page.get_by_role("textbox", name="B's y (world) [m]").input_value() in ("0.25", "0.250")
+    label = next(s.label for s in lab.lessons[LESSON].sliders if s.name == "target_y")
+    assert float(B.slider_box(page, label).input_value()) == 0.25
 
-    g._on_moved(np.array([0.0, 0.9, 1.6]))         # out of reach
+    g.drop((0.0, 0.9, 1.6))                        # out of reach
     page.get_by_text("out of the arm's reach").first.wait_for(state="visible", timeout=20000)
     assert "outside the outer boundary" in page.inner_text("body")
+    assert session.errors == 1                     # the refusal, told to this browser only (expected here)
+    session.errors = 0

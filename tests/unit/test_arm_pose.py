@@ -110,3 +110,22 @@ def test_cli_json_and_refusals():
     assert out["target"]["reachable"] is False and out["target"]["reason"] == "inside the hole"
     p = run_cli("--robot", "planar2r", "--q=0,3")
     assert p.returncode == 2 and "beyond joint 2's limits" in p.stderr
+
+
+def test_sigma_chart_draws_the_closed_form_and_validates():
+    import plotly.graph_objects as go
+
+    from app.figures.kinematics import sigma_against_q2_spec
+    from app.analysis.kinematics import manipulability, singular_values
+
+    grid = np.linspace(-2.79, 2.79, 101)
+    sig = np.array([singular_values(PLANAR, np.array([0.3, v])) for v in grid])
+    w = np.array([manipulability(PLANAR, np.array([0.3, v])) for v in grid])
+    a = analyse(load("planar2r", q=(0.3, -1.0), threshold=0.05))
+    spec = sigma_against_q2_spec(grid, sig, w, -1.0, a.sigma, a.manipulability, 0.05, (-2.79, 2.79))
+    go.Figure(spec)                                                      # plotly's own validation
+    traces = {t["name"]: t for t in spec["data"]}
+    assert np.allclose(traces["w = σ₁σ₂"]["y"], L1 * L2 * np.abs(np.sin(grid)), atol=1e-12)
+    assert np.allclose(traces["σ₁"]["y"] * traces["σ₂ = σ_min"]["y"], traces["w = σ₁σ₂"]["y"], atol=1e-12)
+    here = traces["this pose"]
+    assert here["x"][0] == pytest.approx(math.degrees(-1.0)) and here["y"][2] == pytest.approx(0.2 * math.sin(1.0))

@@ -3,6 +3,8 @@ workspace's boundary at the annulus' radii in the arm's plane, the IGM's solutio
 ghost arms whose tips are at B, and the draggable target held to the plane."""
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
@@ -63,11 +65,14 @@ def test_the_target_is_held_to_the_plane_and_reports_where_it_was_dropped():
     h = sc.added[0]
     assert h.kind == "add_transform_controls" and h.kw["active_axes"] == (False, True, True)
     assert h.kw["disable_rotations"] is True
-    h.drag_start(None)
+    (moves,) = h.callbacks                                 # on_update: the drag's phases
+    moves(SimpleNamespace(phase="start"))
     t.place(np.array([0.0, 0.3, 1.2]))                     # a slider moved during the drag: the handle stays
     assert np.allclose(h.position, B)
     h.position = (0.02, 0.4, 1.3)                          # the browser dragged it (a little off the plane)
-    h.drag_end(None)
+    moves(SimpleNamespace(phase="update"))
+    assert moved == []                                     # nothing taken while it moves
+    moves(SimpleNamespace(phase="end"))
     assert np.allclose(moved[-1], [geometry_of(PLANAR).base[0], 0.4, 1.3])
     t.place(np.array([0.0, 0.35, 1.25]))
     assert np.allclose(h.position, [0.0, 0.35, 1.25])

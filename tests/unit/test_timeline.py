@@ -44,14 +44,6 @@ class Handle:
 
     on_click = on_update
 
-    def on_drag_start(self, fn):
-        self.drag_start = fn
-        return fn
-
-    def on_drag_end(self, fn):
-        self.drag_end = fn
-        return fn
-
     def __enter__(self):
         return self
 

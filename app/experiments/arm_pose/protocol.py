@@ -33,6 +33,7 @@ class Analysis:
     singular: Singularity | None     # below exp.threshold
     aspect: str                      # of q (the label of its own IGM solution)
     B: np.ndarray
+    R_B: np.ndarray | None           # the rotation B holds (PUMA; None for the planar arm)
     ik: IKResult                     # every IGM solution for B (or why B is unreachable)
     shoulder: np.ndarray
 
@@ -71,11 +72,15 @@ def resolve(exp: ArmPose) -> ArmPose:
             raise ParamError(f"q{k + 1} = {v:g} rad is beyond joint {k + 1}'s limits "
                              f"{robot.q_lower[k]:g} … {robot.q_upper[k]:g} rad")
     B = robot.ee_position(q) if exp.target is None else _point(robot, exp.target, "the target B")
-    for k, name in ((1, "target_y"), (2, "target_z")):
+    for k, name in ((0, "target_x"), (1, "target_y"), (2, "target_z")):
         if getattr(exp, name) is not None:
             B[k] = PARAMS[name].check(float(getattr(exp, name)))
     PARAMS["threshold"].check(float(exp.threshold))
-    return replace(exp, q=tuple(q.tolist()), target=tuple(B.tolist()), target_y=float(B[1]), target_z=float(B[2]))
+    rq = exp.target_rotation_q
+    if rq is not None and len(rq) != robot.nq:
+        raise ParamError(f"target_rotation_q needs {robot.nq} joint values, got {rq!r}")
+    return replace(exp, q=tuple(q.tolist()), target=tuple(B.tolist()), target_x=float(B[0]), target_y=float(B[1]),
+                   target_z=float(B[2]))
 
 
 def analyse(exp: ArmPose) -> Analysis:
@@ -87,9 +92,12 @@ def analyse(exp: ArmPose) -> Analysis:
     wrapped = lambda s: np.max(np.abs(np.remainder(s.q - q + np.pi, 2 * np.pi) - np.pi))   # noqa: E731
     aspect = min(own, key=wrapped).aspect if own else ""
     B = np.asarray(exp.target, float)
-    ik = inverse(geom, B, None if isinstance(geom, Planar2RGeometry) else R)
+    R_B = None
+    if not isinstance(geom, Planar2RGeometry):
+        R_B = R if exp.target_rotation_q is None else ee_pose(robot, np.asarray(exp.target_rotation_q, float))[1]
+    ik = inverse(geom, B, R_B)
     return Analysis(exp, q, x, R, jacobian(robot, q), singular_values(robot, q), manipulability(robot, q),
-                    singularity(robot, q, exp.threshold), aspect, B, ik, np.asarray(geom.shoulder, float))
+                    singularity(robot, q, exp.threshold), aspect, B, R_B, ik, np.asarray(geom.shoulder, float))
 
 
 def run_job(exp: ArmPose, extra=None) -> tuple:
@@ -122,12 +130,15 @@ def from_lesson(lesson, values: dict[str, float]) -> ArmPose:
             q[k] = value
         else:
             kw[name] = value
+    if start is not None and robot.nq == 6:      # the PUMA's B holds the tip's rotation at the start
+        kw["target_rotation_q"] = tuple(float(v) for v in (robot.poses[start] if isinstance(start, str) else start))
     return ArmPose(robot=robot, q=tuple(q.tolist()), target=getattr(sc, "target_pose", None), **kw)
 
 
 def values_of(a: Analysis) -> dict[str, float]:
     out = {f"q{k + 1}": float(v) for k, v in enumerate(a.q)}
-    out.update(target_y=float(a.B[1]), target_z=float(a.B[2]), threshold=float(a.exp.threshold))
+    out.update(target_x=float(a.B[0]), target_y=float(a.B[1]), target_z=float(a.B[2]),
+               threshold=float(a.exp.threshold))
     return out
 
 
@@ -147,6 +158,11 @@ def warning_q2(robot, threshold: float) -> float | None:
     return 0.5 * (lo + hi)
 
 
+def rotation_angle(R: np.ndarray) -> float:
+    """The angle of a rotation matrix, rad (0 … π)."""
+    return float(np.arccos(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)))
+
+
 def _usable(a: Analysis) -> tuple:
     return a.ik.usable() if a.ik.reason is None else ()
 
@@ -160,6 +176,13 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in (
     Quantity("tip_reach", "the tip's distance from the shoulder", "m", "linear",
              lambda a, s: float(np.linalg.norm(a.x - a.shoulder))),
     Quantity("tip_to_target", "the tip's distance from B", "m", "linear", lambda a, s: float(np.linalg.norm(a.x - a.B))),
+    *(Quantity(f"singular_{kind}", f"the pose is near the {kind} singularity (1) or not (0)", "", "linear",
+               lambda a, s, kind=kind: float(a.singular is not None and a.singular.kind == kind))
+      for kind in ("stretched", "elbow", "shoulder", "wrist")),
+    Quantity("wrist_flipped", "the wrist is flipped (1) or not (0) (PUMA)", "", "linear",
+             lambda a, s: float("flip" in a.aspect.split(", "))),
+    Quantity("tip_rotation_error", "the angle from B's rotation to the tip's (PUMA)", "rad", "linear",
+             lambda a, s: None if a.R_B is None else rotation_angle(a.R_B.T @ a.R), undefined="the planar arm's tip has none"),
     Quantity("elbow_down", "the arm is elbow down (1) or not (0)", "", "linear",
              lambda a, s: float("elbow down" in a.aspect.split(", "))),
     Quantity("target_solutions", "IGM solutions for B within the joint limits", "", "linear",

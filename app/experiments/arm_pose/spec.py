@@ -23,6 +23,7 @@ JOINTS = tuple(f"q{k}" for k in range(1, 7))
 PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     *(ParamSpec(name, -2 * math.pi, 2 * math.pi, "rad", f"joint {name[1:]}'s value (within its limits)")
       for name in JOINTS),
+    ParamSpec("target_x", -3.0, 3.0, "m", "B's world x, in place of the scenario's target's"),
     ParamSpec("target_y", -3.0, 3.0, "m", "B's world y, in place of the scenario's target's"),
     ParamSpec("target_z", -3.0, 3.0, "m", "B's world z, in place of the scenario's target's"),
     ParamSpec("threshold", 1e-4, 0.5, "", "σ_min below which a pose is singular (m/rad; PUMA mixed m/rad, rad/rad)"),
@@ -36,8 +37,12 @@ class ArmPose:
     robot: Robot                          # the robot file's robot
     q: tuple[float, ...] | None = None    # the joint values, rad (None: the home pose)
     target: str | Point | None = None     # B: a pose name (its end-effector position) or x, y, z (m, world)
-    target_y: float | None = None         # B's world y and z in place of target's
+    target_x: float | None = None         # B's world x, y, z in place of target's
+    target_y: float | None = None
     target_z: float | None = None
+    # the PUMA's B is a pose: its position, and the rotation the tip has at these joint values
+    # (None: at q, so that B follows the tip's own rotation)
+    target_rotation_q: tuple[float, ...] | None = None
     threshold: float = THRESHOLD
 
 

@@ -16,9 +16,9 @@ from app.figures.common import message_spec
 from app.ui import scene
 from app.ui.banner import Banner
 from app.ui.ellipsoid import Ellipsoid
-from app.ui.task_scene import IgmGhosts, TargetGizmo, WorkspaceBoundary
+from app.ui.task_scene import TARGET_SLIDERS, IgmGhosts, TargetGizmo, WorkspaceBoundary, target_values
 from app.ui.views.base import PanelView, PlotView, View, ViewContext
-from app.ui.views.task import TARGET_SLIDERS, sigma_unit
+from app.ui.views.task import sigma_unit
 
 
 class PoseArmView(View):
@@ -27,7 +27,13 @@ class PoseArmView(View):
 
         robot = self.robot = load_robot(ctx.lesson.robot)
         sc = ctx.client.scene
-        self.arm = scene.ArmScene(sc, robot, None)
+        geom = geometry_of(robot)
+        if isinstance(geom, Planar2RGeometry):   # the whole ring in view, the plane seen nearly face on
+            visits = tuple(np.array([a, 0.0]) for a in (0.0, np.pi / 2, np.pi, -np.pi / 2))
+            facing = np.asarray(geom.axis, float) + 0.25 * np.asarray(geom.e2, float) - 0.3 * np.asarray(geom.e1, float)
+        else:
+            visits, facing = (), None
+        self.arm = scene.ArmScene(sc, robot, None, visits=visits, facing=facing)
         ctx.on_camera(self.arm)
         self.ellipsoid = Ellipsoid(sc, robot)
         with ctx.controls():
@@ -36,11 +42,11 @@ class PoseArmView(View):
         self.ghosts = IgmGhosts(sc, robot)
         self.gizmo = None
         self.unit = sigma_unit(robot)
-        if set(TARGET_SLIDERS) <= {s.name for s in ctx.lesson.sliders}:
+        names = [s.name for s in ctx.lesson.sliders if s.name in TARGET_SLIDERS]
+        if {"target_y", "target_z"} <= set(names):
             target = getattr(ctx.lesson.scenario, "target_pose", None)
             B = robot.ee_position(robot.poses[target]) if isinstance(target, str) else np.asarray(target, float)
-            self.gizmo = TargetGizmo(sc, robot, B,
-                                     lambda p: ctx.set_values({"target_y": float(p[1]), "target_z": float(p[2])}))
+            self.gizmo = TargetGizmo(sc, robot, B, lambda p: ctx.set_values(target_values(p, names)))
         self.client = ctx.client
 
     def linear(self, a: Analysis) -> None:
@@ -52,8 +58,7 @@ class PoseArmView(View):
             scene.apply(changes)
             if self.arm.label is not None:
                 self.arm.label.text = f"σ_min = {a.sigma_min:.3g} {self.unit} · {a.aspect}"
-        self.ghosts.show(a.B, a.aspect, None if isinstance(geometry_of(self.robot), Planar2RGeometry) else a.R,
-                         matches=matches)
+        self.ghosts.show(a.B, a.aspect, a.R_B, matches=matches)
         if self.gizmo is not None:
             self.gizmo.place(a.B)
 

@@ -15,7 +15,7 @@ from app.figures import task as ft
 from app.figures.common import fmt
 from app.ui.banner import Banner, Span
 from app.ui.ellipsoid import Ellipsoid
-from app.ui.task_scene import IgmGhosts, TargetGizmo, WorkspaceBoundary
+from app.ui.task_scene import TARGET_SLIDERS, IgmGhosts, TargetGizmo, WorkspaceBoundary, target_values
 from app.ui.views.base import PanelView, PlotView, View, ViewContext
 from app.ui.views.core import ArmView
 
@@ -36,9 +36,6 @@ def warning_spans(a: Analysis, s: Simulation) -> list[Span]:
     return out
 
 
-TARGET_SLIDERS = ("target_y", "target_z")     # the lesson's sliders that the draggable B moves
-
-
 class TaskArmView(ArmView):
     """ArmView for a Cartesian motion: the trace is the simulated tip and x*(t) itself (the
     dashed path), the ghost the arm at q*(t); the velocity ellipsoid rides on the tip and the
@@ -57,13 +54,12 @@ class TaskArmView(ArmView):
         self._a: Analysis | None = None
         self.boundary = WorkspaceBoundary(ctx.client.scene, robot)
         self.ghosts = IgmGhosts(ctx.client.scene, robot)
-        sliders = {s.name for s in ctx.lesson.sliders}
+        names = [s.name for s in ctx.lesson.sliders if s.name in TARGET_SLIDERS]
         self.gizmo = None
-        if set(TARGET_SLIDERS) <= sliders:
+        if {"target_y", "target_z"} <= set(names):
             target = getattr(ctx.lesson.scenario, "target_pose", None)
             B = robot.ee_position(robot.poses[target]) if isinstance(target, str) else np.asarray(target, float)
-            self.gizmo = TargetGizmo(ctx.client.scene, robot, B,
-                                     lambda p: ctx.set_values({"target_y": float(p[1]), "target_z": float(p[2])}))
+            self.gizmo = TargetGizmo(ctx.client.scene, robot, B, lambda p: ctx.set_values(target_values(p, names)))
 
     def linear(self, a: Analysis) -> None:
         B = np.asarray(a.exp.x_to, float)
