@@ -129,3 +129,28 @@ def test_sigma_chart_draws_the_closed_form_and_validates():
     assert np.allclose(traces["σ₁"]["y"] * traces["σ₂ = σ_min"]["y"], traces["w = σ₁σ₂"]["y"], atol=1e-12)
     here = traces["this pose"]
     assert here["x"][0] == pytest.approx(math.degrees(-1.0)) and here["y"][2] == pytest.approx(0.2 * math.sin(1.0))
+
+
+PUMA_LESSON = "workspace-puma"
+
+
+def test_puma_lesson_singularities_pass_where_the_geometry_says():
+    from app.analysis.kinematics import singular_pose
+
+    assert passes(PUMA_LESSON, 0, q5=0.0) and not passes(PUMA_LESSON, 0, q5=0.3)
+    q_elbow, _ = singular_pose(load_robot("puma560"), "elbow")          # q3 where |sin(q3 + β)| = 0
+    assert passes(PUMA_LESSON, 1, q3=round(float(q_elbow[2]), 3))
+    assert not passes(PUMA_LESSON, 1, q3=round(float(q_elbow[2]), 3) + 0.3)
+    # the shoulder: the wrist centre's distance from the plane of axes 1 and 2 through zero, by q2
+    found = [v for v in np.arange(-1.9, 1.9, 0.005) if passes(PUMA_LESSON, 2, q2=round(float(v), 3))]
+    assert found, "no q2 puts the wrist centre in the plane of axes 1 and 2 at q3 = 2.2"
+    a = analyse(load("puma560", q=(0, found[len(found) // 2], 2.2, 0.3, 0.8, 0.2), threshold=0.05))
+    assert a.singular.kind == "shoulder"
+
+
+def test_puma_flip_reaches_b_at_the_same_orientation():
+    q = np.array([0, 0.875, 2.2, 0.3, 0.8, 0.2])
+    assert not passes(PUMA_LESSON, 3)                                    # the start: not flipped
+    flip = dict(q4=round(q[3] - math.pi, 3), q5=-q[4], q6=round(q[5] - math.pi, 3))
+    assert passes(PUMA_LESSON, 3, **flip)
+    assert not passes(PUMA_LESSON, 3, **{**flip, "q6": flip["q6"] + 0.05})   # 0.05 rad off in orientation
