@@ -144,6 +144,18 @@ class TargetGizmo:
             elif phase == "end":
                 self.drop(self.handle.position)
 
+    @classmethod
+    def for_lesson(cls, sc, robot, lesson, set_values: Callable[[dict], None]) -> TargetGizmo | None:
+        """The lesson's B as a handle when it has the sliders target_y and target_z (and target_x
+        for an arm in space), at the scenario's target_pose; a drop moves those sliders. None
+        without them."""
+        names = [s.name for s in lesson.sliders if s.name in TARGET_SLIDERS]
+        if not {"target_y", "target_z"} <= set(names):
+            return None
+        target = getattr(lesson.scenario, "target_pose", None)
+        B = robot.ee_position(robot.poses[target]) if isinstance(target, str) else np.asarray(target, float)
+        return cls(sc, robot, B, lambda p: set_values(target_values(p, names)))
+
     def drop(self, position) -> None:
         """What the end of a drag does: B taken at `position` (onto the plane), on_moved called."""
         with self._lock:

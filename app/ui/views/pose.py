@@ -16,12 +16,17 @@ from app.figures.common import message_spec
 from app.ui import scene
 from app.ui.banner import Banner
 from app.ui.ellipsoid import Ellipsoid
-from app.ui.task_scene import TARGET_SLIDERS, IgmGhosts, TargetGizmo, WorkspaceBoundary, target_values
+from app.ui.task_scene import IgmGhosts, TargetGizmo, WorkspaceBoundary
 from app.ui.views.base import PanelView, PlotView, View, ViewContext
 from app.ui.views.task import sigma_unit
 
 
 class PoseArmView(View):
+    """The arm at q (no replay: it is posed anew with each analysis), the velocity ellipsoid at
+    its tip, the banner while the pose is singular (its kind, σ_min, the direction lost); the
+    workspace's boundary, the IGM's solutions for B as ghost arms, B as a handle. The planar arm
+    is framed with its whole ring, its plane seen nearly face on."""
+
     def __init__(self, ctx: ViewContext):
         from app.physics.robot import load_robot
 
@@ -40,13 +45,8 @@ class PoseArmView(View):
             self.banner = Banner(ctx.client.gui)
         self.boundary = WorkspaceBoundary(sc, robot)
         self.ghosts = IgmGhosts(sc, robot)
-        self.gizmo = None
         self.unit = sigma_unit(robot)
-        names = [s.name for s in ctx.lesson.sliders if s.name in TARGET_SLIDERS]
-        if {"target_y", "target_z"} <= set(names):
-            target = getattr(ctx.lesson.scenario, "target_pose", None)
-            B = robot.ee_position(robot.poses[target]) if isinstance(target, str) else np.asarray(target, float)
-            self.gizmo = TargetGizmo(sc, robot, B, lambda p: ctx.set_values(target_values(p, names)))
+        self.gizmo = TargetGizmo.for_lesson(sc, robot, ctx.lesson, ctx.set_values)
         self.client = ctx.client
 
     def linear(self, a: Analysis) -> None:

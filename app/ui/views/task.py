@@ -15,7 +15,7 @@ from app.figures import task as ft
 from app.figures.common import fmt
 from app.ui.banner import Banner, Span
 from app.ui.ellipsoid import Ellipsoid
-from app.ui.task_scene import TARGET_SLIDERS, IgmGhosts, TargetGizmo, WorkspaceBoundary, target_values
+from app.ui.task_scene import IgmGhosts, TargetGizmo, WorkspaceBoundary
 from app.ui.views.base import PanelView, PlotView, View, ViewContext
 from app.ui.views.core import ArmView
 
@@ -54,12 +54,7 @@ class TaskArmView(ArmView):
         self._a: Analysis | None = None
         self.boundary = WorkspaceBoundary(ctx.client.scene, robot)
         self.ghosts = IgmGhosts(ctx.client.scene, robot)
-        names = [s.name for s in ctx.lesson.sliders if s.name in TARGET_SLIDERS]
-        self.gizmo = None
-        if {"target_y", "target_z"} <= set(names):
-            target = getattr(ctx.lesson.scenario, "target_pose", None)
-            B = robot.ee_position(robot.poses[target]) if isinstance(target, str) else np.asarray(target, float)
-            self.gizmo = TargetGizmo(ctx.client.scene, robot, B, lambda p: ctx.set_values(target_values(p, names)))
+        self.gizmo = TargetGizmo.for_lesson(ctx.client.scene, robot, ctx.lesson, ctx.set_values)
 
     def linear(self, a: Analysis) -> None:
         B = np.asarray(a.exp.x_to, float)
