@@ -45,3 +45,39 @@ def test_pose_page_banner_ghosts_and_the_hole(open_page, lab, screenshot_dir):
     assert sorted(view.ghosts.labels) == ["elbow down · beyond a joint limit",
                                           "elbow up · the IGM's branch · beyond a joint limit"]
     page.screenshot(path=str(screenshot_dir / f"{LESSON}-hole.png"))
+
+
+_SCREEN_OF_JS = r"""
+(points) => {
+  const m = window.__viserMutable, cam = m.camera, rect = m.canvas.getBoundingClientRect();
+  cam.updateMatrixWorld();
+  const V = cam.position.constructor;
+  // the server's world is viser's root node (three.js is y-up: the root turns it z-up)
+  const root = m.nodeRefFromName[""] || m.nodeRefFromName["/"];
+  root.updateWorldMatrix(true, false);
+  return points.map(([x, y, z]) => { const v = new V(x, y, z).applyMatrix4(root.matrixWorld).project(cam);
+    return [rect.left + (v.x + 1) / 2 * rect.width, rect.top + (1 - v.y) / 2 * rect.height]; });
+}
+"""
+
+
+def test_dragging_the_targets_arrow_moves_b(open_page, lab):
+    """A real drag in the browser: the mouse takes the handle's z arrow (viser's transform
+    controls) and pulls it up; when it lets go, B's z slider and the IGM's ghosts follow."""
+    page, run, session = open_default(open_page, lab, LESSON)
+    B.dismiss_notifications(page)
+    view = next(v for v in session.views if getattr(v, "gizmo", None) is not None)
+    b = [float(v) for v in view.gizmo.handle.position]
+    z0 = session.controls.values["target_z"]
+    ((ax, ay),) = page.evaluate(_SCREEN_OF_JS, [[b[0], b[1], b[2] + 0.85 * 0.18]])    # the arrow's head
+    page.mouse.move(ax, ay)
+    page.mouse.down()
+    for k in range(1, 11):
+        page.mouse.move(ax, ay - 4 * k)
+        page.wait_for_timeout(30)
+    page.mouse.up()
+    run = B.wait_ready(page, run=run + 1)
+    z1 = session.controls.values["target_z"]
+    assert z1 > z0 + 0.01, f"B's z did not follow the drag: {z0} → {z1} (arrow at {ax:.0f}, {ay:.0f} px)"
+    assert abs(session.controls.values["target_y"] - b[1]) < 0.01     # along z only
+    assert view.ghosts.shown[0][2] == z1
