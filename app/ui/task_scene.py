@@ -73,9 +73,10 @@ def igm_poses(robot, B, rotation=None) -> list[tuple[str, np.ndarray, bool]]:
 
 
 class IgmGhosts:
-    """The arm at each IGM solution for B, translucent, each with its aspect as a label (the one the
-    controller's IGM runs on marked, a solution beyond a joint limit said so). Re-made only when B
-    or the aspect changed."""
+    """The arm at each IGM solution for B within the joint limits (at every solution, each said to
+    be beyond a limit, when none is within), translucent, labelled at its elbow with its aspect
+    (the one the controller's IGM runs on marked; a wrist flip and its twin share the elbow and
+    the label). Re-made only when B or the aspect changed."""
 
     def __init__(self, sc, robot, root: str = "/armlab/igm"):
         self._scene, self.robot, self.root = sc, robot, root
@@ -91,14 +92,17 @@ class IgmGhosts:
         self.clear()
         self.shown = key
         at: dict[tuple, list[str]] = {}              # solutions that differ only at the wrist share a label
-        for k, (name, q, usable) in enumerate(igm_poses(self.robot, B, rotation)):
+        poses = igm_poses(self.robot, B, rotation)
+        if any(usable for _, _, usable in poses):    # those within the limits; else all, labelled so
+            poses = [p for p in poses if p[2]]
+        for k, (name, q, usable) in enumerate(poses):
             arm = scene.ArmScene(self._scene, self.robot, None, root=f"{self.root}/{k}", ghost=True)
             scene.apply(arm.changes(q))
             self._arms.append(arm)
             text = name + (" · the IGM's branch" if matches(name, aspect) else "") + \
                 ("" if usable else " · beyond a joint limit")
-            # at the middle of the last link: the forearm (planar), the wrist (PUMA: a flip shares it)
-            where = (self.robot.fk(q)[-1][1][:3, 3] + self.robot.ee_position(q)) / 2
+            links = self.robot.fk(q)                  # at the elbow: link 2's origin (planar), link 3's (PUMA)
+            where = links[min(3, len(links) - 1)][1][:3, 3]
             self.labels.append(text)
             at.setdefault(tuple(np.round(where, 4)), []).append(text)
         for k, (where, texts) in enumerate(at.items()):
