@@ -40,10 +40,17 @@ def sigma_against_q2_spec(q2: np.ndarray, sigma: np.ndarray, w: np.ndarray, q2_n
 
 
 def pose_banner(kind: str, sigma_min: float, unit: str, direction: np.ndarray) -> str:
-    v = direction[:3]
-    along = "(" + ", ".join(fmt(float(c)) for c in v) + ")"
-    return (f"⚠️ **Near the {kind} singularity: σ_min = {sigma_min:.3g} {unit}.** The tip cannot move along "
-            f"{along} (world axes); a tip speed there would ask the joints for speeds ∝ 1/σ_min.")
+    """The banner of a singular pose: its kind, σ_min, the direction the tip loses (the planar
+    arm's tip velocity; the PUMA's twist [v; ω], world axes) and the least joint speed that 0.1
+    along it (m/s; rad/s for ω) asks for: 0.1/σ_min."""
+    d = np.asarray(direction, float)
+    vec = lambda x: "(" + ", ".join(fmt(float(c)) for c in x) + ")"   # noqa: E731
+    lost = f"move along {vec(d[:3])}" if d.size == 3 or not np.any(np.abs(d[3:]) > 1e-6) else \
+        f"follow the twist [v; ω] = [{vec(d[:3])}; {vec(d[3:])}]"
+    speed = ("no joint speed gives it" if sigma_min <= 1e-9 else
+             f"it takes joint speeds of 0.1/σ_min = {fmt(0.1 / sigma_min)} rad/s")
+    return (f"⚠️ **Near the {kind} singularity: σ_min = {sigma_min:.3g} {unit}.** The tip can hardly {lost} "
+            f"(world axes): to go 0.1 that way a second, {speed}.")
 
 
 def _deg(q) -> str:

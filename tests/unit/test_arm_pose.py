@@ -154,3 +154,16 @@ def test_puma_flip_reaches_b_at_the_same_orientation():
     flip = dict(q4=round(q[3] - math.pi, 3), q5=-q[4], q6=round(q[5] - math.pi, 3))
     assert passes(PUMA_LESSON, 3, **flip)
     assert not passes(PUMA_LESSON, 3, **{**flip, "q6": flip["q6"] + 0.05})   # 0.05 rad off in orientation
+
+
+def test_pose_banner_names_the_kind_the_direction_and_the_joint_speed():
+    from app.figures.kinematics import pose_banner
+
+    a = analyse(load("planar2r", q=(0.3, 0.1), threshold=0.05))
+    text = pose_banner(a.singular.kind, a.singular.sigma_min, "m/rad", a.singular.direction)
+    along = np.array([0.0, math.cos(0.35), math.sin(0.35)])            # the stretched arm's own direction
+    assert abs(abs(a.singular.direction[:3] @ along) - 1) < 0.01
+    assert "stretched" in text and f"{0.1 / a.sigma_min:.3g}" in text and "twist" not in text
+    w = analyse(load("puma560", q=(0, 0.875, 2.2, 0.3, 0.0, 0.2), threshold=0.05))
+    assert "wrist" in pose_banner(w.singular.kind, w.singular.sigma_min, "", w.singular.direction)
+    assert "no joint speed gives it" in pose_banner(w.singular.kind, w.singular.sigma_min, "", w.singular.direction)
