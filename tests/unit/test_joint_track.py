@@ -16,7 +16,7 @@ def worst(**kw):
 
 def test_registered():
     assert get("joint-track") is TYPE
-    assert set(TYPE.controllers) == {"pd", "pid", "feedforward", "computed-torque"}
+    assert set(TYPE.controllers) == {"pd", "pid", "feedforward", "computed-torque", "pd-gravity"}
 
 
 def test_puma_computed_torque_beats_pd_and_feedforward_between():

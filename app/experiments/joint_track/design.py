@@ -95,6 +95,8 @@ def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
         raise ParamError(f"lut = {exp.lut:g} must be 0 (online) or a whole number of table points >= 2")
     if exp.gravity_only not in (0, 1):
         raise ParamError(f"gravity_only = {exp.gravity_only:g}: allowed 0 or 1")
+    if exp.controller == "pd-gravity" and exp.mode != "torque":
+        raise ParamError("pd-gravity (PD + ĝ(q), course I.4.1) acts with joint torques: use mode torque (--mode torque)")
     if exp.Ki is not None and exp.controller != "pid" and np.any(np.asarray(exp.Ki, float) != 0):
         raise ParamError("Ki belongs to the pid controller; allowed for " + exp.controller + ": Kp, Kd")
     if not 0 < exp.duration <= 60:

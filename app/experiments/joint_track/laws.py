@@ -12,6 +12,8 @@ LinkFeedforward below: τ = Kp(q* − q) − Kd q̇ + τ_ff, at the link, with
                    (the model's inverse dynamics with its rotors); with gravity_only, the
                    decoupled part + ĝ(q*), as ComputedTorque with GravityOnly in volts.
 The Kd q̇* term turns the tachometer's −Kd q̇ into Kd (q̇* − q̇), as xi1 does in voltage mode.
+
+pd-gravity (torque mode, course I.4.1): τ = Kp(q* − q) − Kd q̇ + ĝ(q), gravity at the measured q.
 """
 from __future__ import annotations
 
@@ -55,6 +57,29 @@ class LinkFeedforward(SampleController):
         self.feedback.commit(u_applied - self.tau_ff)
 
 
+class GravityCompensatedPD(SampleController):
+    """τ = Kp (q* − q) − Kd q̇ + ĝ(q) at the link (torque mode; course I.4.1): the PD on the whole
+    arm with the model's gravity at the measured q added, so that the only rest point of a
+    constant q* is q = q* (with the exact ĝ)."""
+
+    def __init__(self, feedback: PDTacho, model) -> None:
+        super().__init__(feedback.period)
+        self.feedback, self.gravity = feedback, GravityOnly(model)
+        self.tau_g = np.zeros(model.nq)
+
+    def reset(self, n: int, e0=None) -> None:
+        self.feedback.reset(n, e0)
+
+    def output_sample(self, s: ControlSample) -> np.ndarray:
+        if s.mode != "torque":
+            raise ValueError("GravityCompensatedPD works at the link in N·m: run it in torque mode")
+        self.tau_g = self.gravity.torque(s.t, s.q, s.qd, s.qd)
+        return self.feedback.output(s.t, s.y_ref, s.y_ref_dot, s.y, s.y_dot) + self.tau_g
+
+    def commit(self, u_applied: np.ndarray) -> None:
+        self.feedback.commit(u_applied - self.tau_g)
+
+
 def xi2_source(exp, model, reference, t_end: float):
     """Where computed torque gets xi2: gravity only, a table of exp.lut points over the motion
     (t_end: the motion's end, or the run's for a sine), or Newton–Euler online."""
@@ -74,6 +99,8 @@ def make_law(exp, loops, model, reference, t_end: float):
     fb = PDTacho(exp.period, Kp=Kp, Kd=Kd)
     if exp.controller == "pd":
         return fb
+    if exp.controller == "pd-gravity":
+        return GravityCompensatedPD(fb, model)
     xi2 = xi2_source(exp, model, reference, t_end) if exp.controller == "computed-torque" else None
     if exp.mode == "torque":
         return LinkFeedforward(fb, model, xi2, exp.ff_j_scale)

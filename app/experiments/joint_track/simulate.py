@@ -35,7 +35,8 @@ def rest_state(exp: JointTrack, loops, plant, model):
     At rest the drive delivers the simulated robot's gravity g(q) at the link. The law gives
     Kp(θ* − θ) + (its feedforward at rest: xi2 = (R/K_m) r ĝ(q*) of the MODEL for computed torque,
     nothing for pd and feedforward), so q = q* − (r/Kp)((R r/K_m) g(q) − xi) in volts (r = 1,
-    R r/K_m = 1 in torque mode), solved by fixed-point iteration. A PID's integrator carries the
+    R r/K_m = 1 in torque mode), solved by fixed-point iteration; pd-gravity adds ĝ(q) of the model
+    at the resting q itself (torque mode: at q* exactly when the model is exact). A PID's integrator carries the
     whole holding command: the arm rests at q* exactly."""
     q0 = np.array(exp.q_from)
     acts = plant.actuators
@@ -52,6 +53,8 @@ def rest_state(exp: JointTrack, loops, plant, model):
     xi = hold * model.gravity(q0) if exp.controller == "computed-torque" else np.zeros_like(q0)
     q = q0.copy()
     for _ in range(200):
+        if exp.controller == "pd-gravity":        # ĝ at the measured q (torque mode): the model's gravity there
+            xi = model.gravity(q)
         q_new = q0 - r / Kp * (hold * plant.gravity(q) - xi)
         if np.max(np.abs(q_new - q)) < 1e-13:
             return q_new, to_i * plant.gravity(q_new), None

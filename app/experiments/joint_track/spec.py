@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from app.params import ParamSpec
 from app.physics.robot import Robot, load_robot
 
-CONTROLLERS = ("pd", "pid", "feedforward", "computed-torque")
+CONTROLLERS = ("pd", "pid", "feedforward", "computed-torque", "pd-gravity")
 MOTIONS = ("quintic", "sine")
 MODES = ("voltage", "torque")
 PER_JOINT = ("Kp", "Kd", "Ki", "amplitude", "frequency")   # one value, or one per joint
