@@ -50,3 +50,29 @@ def test_the_simulated_pd_ends_at_the_rest_point_and_pd_gravity_at_the_target(co
 def test_pd_gravity_is_refused_in_voltage_mode():
     with pytest.raises(ParamError, match="torque"):
         run_job(load("planar2r", controller="pd-gravity", mode="voltage"))
+
+
+@pytest.mark.parametrize("controller", ["pd", "pd-gravity"])
+def test_the_lyapunov_function_never_rises_while_q_star_holds(controller):
+    """V = ½ q̇ᵀD q̇ + ½ εᵀK_p ε (+ U(q) for the PD alone) over the hold after the move: its
+    largest rise is float round-off (≤ 1e-9 of V at the hold's start), and it falls."""
+    _, m, _ = run_job(load("planar2r", controller=controller, mode="torque", q_from="home", q_to="folded",
+                           T_move=1.0, duration=3.0, **GAINS))
+    assert m["V_increase"] <= 1e-9 * abs(m["V_hold_start"])
+    assert m["V_end"] < m["V_hold_start"]
+
+
+def test_the_lyapunov_function_against_an_independent_sum():
+    from app.experiments.joint_track.lyapunov import largest_rise, lyapunov
+
+    q_star = PLANAR.poses["folded"]
+    q = np.array([q_star + 0.1, q_star - 0.05])
+    qd = np.array([[0.3, -0.2], [0.0, 0.0]])
+    V = lyapunov(PLANAR, np.array([0.0, 1.0]), q, qd, q_star, GAINS["Kp"], with_potential=False)
+    model = PLANAR.model.copy()
+    model.armature = np.array([a.armature for a in PLANAR.actuators])
+    M = pin.crba(model, model.createData(), q[0])
+    M = np.triu(M) + np.triu(M, 1).T
+    assert V[0] == pytest.approx(0.5 * qd[0] @ M @ qd[0] + 0.5 * np.sum(np.array(GAINS["Kp"]) * 0.01))
+    assert V[1] == pytest.approx(0.5 * np.sum(np.array(GAINS["Kp"]) * 0.0025))
+    assert largest_rise(np.array([3.0, 1.0, 2.0, 0.5])) == 1.0

@@ -7,6 +7,7 @@ import numpy as np
 
 from app.control import TimedLaw
 from app.experiments.joint_track.design import resolve
+from app.experiments.joint_track.lyapunov import hold_metrics
 from app.experiments.joint_track.laws import make_law
 from app.experiments.joint_track.spec import JointTrack
 from app.physics.simulator import SimResult, Simulator
@@ -103,4 +104,6 @@ def run_job(exp: JointTrack, extra=None) -> tuple[SimResult, dict, float]:
     if extra is None:
         exp, extra = resolve(exp)
     res, us = simulate(exp, tuple(extra))
-    return res, metrics(exp, res), us
+    m = metrics(exp, res)
+    m.update(hold_metrics(exp, res, robots(exp)[0], tuple(extra)))
+    return res, m, us
