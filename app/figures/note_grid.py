@@ -51,8 +51,8 @@ def text_box(note: dict) -> tuple[float, float]:
 class Plot:
     """One subplot's rectangle on the reference chart, px from the top left, and its axes."""
 
-    def __init__(self, layout: dict, x: str, y: str, width: float, height: float):
-        m = {"l": 60, "r": 16, "t": 48, "b": 48, **(layout.get("margin") or {})}
+    def __init__(self, layout: dict, m: dict, x: str, y: str, width: float, height: float):
+        """m: the chart's margin (px: l, r, t, b)."""
         self.xa, self.ya = layout.get("xaxis" + x[1:]) or {}, layout.get("yaxis" + y[1:]) or {}
         self.name = (x, y)
         X0, X1, Y0, Y1 = m["l"], width - m["r"], m["t"], height - m["b"]

@@ -29,14 +29,14 @@ def _is_paper(ref: str | None) -> bool:
     return ref in (None, "paper") or str(ref).endswith(" domain")
 
 
-def _plots(layout: dict, data: list[dict], width: float, height: float) -> list[Plot]:
+def _plots(layout: dict, m: dict, data: list[dict], width: float, height: float) -> list[Plot]:
     pairs = {(t.get("xaxis", "x"), t.get("yaxis", "y")) for t in data}
     for key in layout:
         if key.startswith("yaxis"):
             y = "y" + key[5:]
             anchor = (layout[key] or {}).get("anchor")
             pairs.add((anchor if anchor and anchor != "free" else "x" + key[5:], y))
-    plots = [Plot(layout, x, y, width, height) for x, y in sorted(pairs)]
+    plots = [Plot(layout, m, x, y, width, height) for x, y in sorted(pairs)]
     for p in plots:
         xs = [_values(t.get("x")) for t in data if t.get("xaxis", "x") == p.name[0]]
         ys = [_values(t.get("y")) for t in data if t.get("yaxis", "y") == p.name[1]]
@@ -203,7 +203,7 @@ def _arrange(spec, notes, movable, width, height, m, caption: set):
     """(the notes in place, the indices of those that go to the caption), on the reference chart
     of this size and margin; `caption`: the notes already sent there. (None, _) without axes."""
     layout, data = spec.get("layout") or {}, spec.get("data") or []
-    plots = _plots({**layout, "margin": m}, data, width, height)
+    plots = _plots(layout, m, data, width, height)
     if not plots:
         return None, set()
     paper = ((m["l"], width - m["r"]), (height - m["b"], m["t"]))

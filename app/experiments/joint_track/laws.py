@@ -25,13 +25,38 @@ from app.control.computed_torque import resolve_j_eff
 from app.physics.law import ControlSample
 
 
-class LinkFeedforward(SampleController):
+class FeedbackPlus(SampleController):
+    """τ = the PD feedback + a term at the link (torque mode), the term from `term(s)`; the PD's
+    own state sees the command less that term."""
+
+    def __init__(self, feedback: PDTacho) -> None:
+        super().__init__(feedback.period)
+        self.feedback = feedback
+        self.extra = np.zeros(np.size(feedback.Kp))
+
+    def term(self, s: ControlSample) -> np.ndarray:
+        raise NotImplementedError
+
+    def reset(self, n: int, e0=None) -> None:
+        self.feedback.reset(n, e0)
+
+    def output_sample(self, s: ControlSample) -> np.ndarray:
+        if s.mode != "torque":
+            raise ValueError(f"{type(self).__name__} works at the link in N·m: run it in torque mode")
+        self.extra = self.term(s)
+        return self.feedback.output(s.t, s.y_ref, s.y_ref_dot, s.y, s.y_dot) + self.extra
+
+    def commit(self, u_applied: np.ndarray) -> None:
+        self.feedback.commit(u_applied - self.extra)
+
+
+class LinkFeedforward(FeedbackPlus):
     """τ = u_fb + τ_ff at the link (torque mode); see the module docstring. xi2: an
     app.control.inverse_dynamics source, or None for the decoupled feedforward alone."""
 
     def __init__(self, feedback: PDTacho, model, xi2=None, j_scale: float = 1.0) -> None:
-        super().__init__(feedback.period)
-        self.feedback, self.source = feedback, xi2
+        super().__init__(feedback)
+        self.source = xi2
         acts = model.actuators
         r = np.array([a.r for a in acts])
         self.b_link = np.array([a.Bm for a in acts]) / r**2 + np.asarray(feedback.Kd, float)
@@ -39,45 +64,25 @@ class LinkFeedforward(SampleController):
             self.j_link = np.array([a.Jm for a in acts]) / r**2
         else:
             self.j_link = j_scale * resolve_j_eff(model, "mean") / r**2
-        self.tau_ff = np.zeros(r.size)
 
-    def reset(self, n: int, e0=None) -> None:
-        self.feedback.reset(n, e0)
-
-    def output_sample(self, s: ControlSample) -> np.ndarray:
-        if s.mode != "torque":
-            raise ValueError("LinkFeedforward works at the link in N·m: run it in torque mode")
+    def term(self, s: ControlSample) -> np.ndarray:
         ff = self.j_link * s.qdd_ref + self.b_link * s.qd_ref
         if self.source is not None:
             ff = ff + self.source.torque(s.t, s.q_ref, s.qd_ref, s.qdd_ref)
-        self.tau_ff = ff
-        return self.feedback.output(s.t, s.y_ref, s.y_ref_dot, s.y, s.y_dot) + ff
-
-    def commit(self, u_applied: np.ndarray) -> None:
-        self.feedback.commit(u_applied - self.tau_ff)
+        return ff
 
 
-class GravityCompensatedPD(SampleController):
+class GravityCompensatedPD(FeedbackPlus):
     """τ = Kp (q* − q) − Kd q̇ + ĝ(q) at the link (torque mode; course I.4.1): the PD on the whole
     arm with the model's gravity at the measured q added, so that the only rest point of a
     constant q* is q = q* (with the exact ĝ)."""
 
     def __init__(self, feedback: PDTacho, model) -> None:
-        super().__init__(feedback.period)
-        self.feedback, self.gravity = feedback, GravityOnly(model)
-        self.tau_g = np.zeros(model.nq)
+        super().__init__(feedback)
+        self.gravity = GravityOnly(model)
 
-    def reset(self, n: int, e0=None) -> None:
-        self.feedback.reset(n, e0)
-
-    def output_sample(self, s: ControlSample) -> np.ndarray:
-        if s.mode != "torque":
-            raise ValueError("GravityCompensatedPD works at the link in N·m: run it in torque mode")
-        self.tau_g = self.gravity.torque(s.t, s.q, s.qd, s.qd)
-        return self.feedback.output(s.t, s.y_ref, s.y_ref_dot, s.y, s.y_dot) + self.tau_g
-
-    def commit(self, u_applied: np.ndarray) -> None:
-        self.feedback.commit(u_applied - self.tau_g)
+    def term(self, s: ControlSample) -> np.ndarray:
+        return self.gravity.torque(s.t, s.q, s.qd, s.qd)
 
 
 def xi2_source(exp, model, reference, t_end: float):

@@ -34,11 +34,15 @@ def largest_rise(V: np.ndarray) -> float:
     return float(np.max(V - np.minimum.accumulate(V))) if len(V) else 0.0
 
 
+def holds_lyapunov(exp, res) -> bool:
+    """Whether V above is the run's Lyapunov function: a stable pd or pd-gravity run in torque
+    mode along a quintic (then held at q_to)."""
+    return exp.controller in LAWS and exp.mode == "torque" and exp.motion == "quintic" and bool(res.stable)
+
+
 def hold_metrics(exp, res, plant, loops) -> dict:
-    """{"V_increase": the largest rise of V over the hold, "V_hold_start", "V_end"} for a pd or
-    pd-gravity run in torque mode along a quintic; {} otherwise."""
-    if exp.controller not in LAWS or exp.mode != "torque" or exp.motion != "quintic" or not res.stable:
-        return {}
+    """{"V_increase": the largest rise of V over the hold, "V_hold_start", "V_end"} of a run that
+    holds_lyapunov (plant: the simulated robot); {} when the hold has fewer than 2 samples."""
     hold = res.t >= exp.T_move
     if hold.sum() < 2:
         return {}

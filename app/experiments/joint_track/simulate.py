@@ -7,7 +7,7 @@ import numpy as np
 
 from app.control import TimedLaw
 from app.experiments.joint_track.design import resolve
-from app.experiments.joint_track.lyapunov import hold_metrics
+from app.experiments.joint_track.lyapunov import hold_metrics, holds_lyapunov
 from app.experiments.joint_track.laws import make_law
 from app.experiments.joint_track.spec import JointTrack
 from app.physics.simulator import SimResult, Simulator
@@ -105,5 +105,6 @@ def run_job(exp: JointTrack, extra=None) -> tuple[SimResult, dict, float]:
         exp, extra = resolve(exp)
     res, us = simulate(exp, tuple(extra))
     m = metrics(exp, res)
-    m.update(hold_metrics(exp, res, robots(exp)[0], tuple(extra)))
+    if holds_lyapunov(exp, res):
+        m.update(hold_metrics(exp, res, robots(exp)[0], tuple(extra)))
     return res, m, us
