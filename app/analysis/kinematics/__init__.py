@@ -8,7 +8,7 @@ Pure numerics (no UI). The closed forms take a geometry read from the robot's pi
 from app.analysis.kinematics.ellipsoid import velocity_ellipsoid
 from app.analysis.kinematics.forward import (ee_pose, jacobian, manipulability, singular_values,
                                              task_jacobian, translational_manipulability)
-from app.analysis.kinematics.inverse import IKResult, Solution, inverse, inverse_of
+from app.analysis.kinematics.inverse import IKResult, Solution, inverse, inverse_of, own_aspect
 from app.analysis.kinematics.planar import Planar2RGeometry
 from app.analysis.kinematics.puma import PumaGeometry
 from app.analysis.kinematics.reasons import (HOLE, LIMIT, OFF_PLANE, OUTSIDE, REASONS,
@@ -20,5 +20,5 @@ from app.analysis.kinematics.workspace import Annulus, annulus, reachable, sampl
 __all__ = ["Annulus", "HOLE", "IKResult", "KinematicsError", "LIMIT", "OFF_PLANE", "OUTSIDE",
            "Planar2RGeometry", "PumaGeometry", "REASONS", "Singularity", "Solution", "THRESHOLD",
            "annulus", "ee_pose", "geometry_of", "inverse", "inverse_of", "jacobian",
-           "manipulability", "reachable", "sample_workspace", "singular_pose", "singular_values",
+           "manipulability", "own_aspect", "reachable", "sample_workspace", "singular_pose", "singular_values",
            "singularity", "task_jacobian", "translational_manipulability", "velocity_ellipsoid"]

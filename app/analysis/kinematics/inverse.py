@@ -69,6 +69,15 @@ def inverse_of(robot, q) -> IKResult:
     return inverse(geometry_of(robot), x, R)
 
 
+def own_aspect(robot, q) -> str:
+    """The aspect label of the joint values q: that of the solution for q's own pose nearest to q
+    (angles compared modulo 2π); a boundary pose gets its boundary's label (e.g. "stretched")."""
+    q = np.asarray(q, float)
+    sols = inverse_of(robot, q).solutions
+    return min(sols, key=lambda s: np.max(np.abs(np.remainder(s.q - q + np.pi, 2 * np.pi) - np.pi))).aspect \
+        if sols else ""
+
+
 def _checked(geom, q, aspect, position, rotation) -> Solution:
     q, beyond = _within_limits(q, geom.lower, geom.upper)
     if isinstance(geom, Planar2RGeometry):

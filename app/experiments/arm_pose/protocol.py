@@ -14,9 +14,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from app.analysis.kinematics import (HOLE, IKResult, Planar2RGeometry, Singularity, ee_pose, geometry_of, inverse,
-                                     inverse_of, jacobian, manipulability, singular_values, singularity)
+                                     jacobian, manipulability, own_aspect, singular_values, singularity)
 from app.experiments.arm_pose.spec import JOINTS, PARAMS, ArmPose
 from app.experiments.base import Quantity
+from app.experiments.task_track.design import point     # A, B: a pose name or a point, as task-track reads them
 from app.params import ParamError
 from app.physics.robot import load_robot
 
@@ -51,17 +52,6 @@ class Simulation:
     metrics: dict
 
 
-def _point(robot, value, what: str) -> np.ndarray:
-    if isinstance(value, str):
-        if value not in robot.poses:
-            raise ParamError(f"unknown pose {value!r} for {what}; allowed: {', '.join(robot.poses)} or x,y,z in m")
-        return robot.ee_position(robot.poses[value])
-    v = np.asarray(value, float).ravel()
-    if v.size != 3 or not np.all(np.isfinite(v)):
-        raise ParamError(f"{what} is a pose name or 3 finite coordinates x,y,z in m, got {value!r}")
-    return v.copy()
-
-
 def resolve(exp: ArmPose) -> ArmPose:
     robot = exp.robot
     q = robot.q_home() if exp.q is None else np.asarray(exp.q, float)
@@ -71,7 +61,7 @@ def resolve(exp: ArmPose) -> ArmPose:
         if not robot.q_lower[k] - 1e-9 <= v <= robot.q_upper[k] + 1e-9:
             raise ParamError(f"q{k + 1} = {v:g} rad is beyond joint {k + 1}'s limits "
                              f"{robot.q_lower[k]:g} … {robot.q_upper[k]:g} rad")
-    B = robot.ee_position(q) if exp.target is None else _point(robot, exp.target, "the target B")
+    B = robot.ee_position(q) if exp.target is None else point(robot, exp.target, "the target B")[0].copy()
     for k, name in ((0, "target_x"), (1, "target_y"), (2, "target_z")):
         if getattr(exp, name) is not None:
             B[k] = PARAMS[name].check(float(getattr(exp, name)))
@@ -88,9 +78,7 @@ def analyse(exp: ArmPose) -> Analysis:
     robot, q = exp.robot, np.asarray(exp.q, float)
     x, R = ee_pose(robot, q)
     geom = geometry_of(robot)
-    own = inverse_of(robot, q).solutions
-    wrapped = lambda s: np.max(np.abs(np.remainder(s.q - q + np.pi, 2 * np.pi) - np.pi))   # noqa: E731
-    aspect = min(own, key=wrapped).aspect if own else ""
+    aspect = own_aspect(robot, q)
     B = np.asarray(exp.target, float)
     R_B = None
     if not isinstance(geom, Planar2RGeometry):

@@ -24,7 +24,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pinocchio as pin
 
-from app.analysis.kinematics import Planar2RGeometry, geometry_of, inverse_of
+from app.analysis.kinematics import Planar2RGeometry, geometry_of, own_aspect
 from app.experiments.joint_track.design import JointLoop
 from app.experiments.joint_track.design import resolve as resolve_joints
 from app.experiments.joint_track.spec import JointTrack
@@ -49,9 +49,7 @@ def aspects(robot) -> tuple[str, ...]:
 
 def aspect_of(robot, q) -> str:
     """The aspect of the joint values q (a boundary pose: the first aspect it borders)."""
-    sols = inverse_of(robot, q).solutions
-    q = np.asarray(q, float)
-    label = min(sols, key=lambda s: np.max(np.abs(np.remainder(s.q - q + np.pi, 2 * np.pi) - np.pi))).aspect
+    label = own_aspect(robot, q)
     return next(a for a in aspects(robot) if matches(label, a))
 
 
