@@ -78,6 +78,7 @@ class _AdaptiveLaw(SampleController):
         self.estimate = self.a0.copy()
         self._times: list[float] = []
         self._rows: list[np.ndarray] = []
+        self._pending: tuple | None = None
 
     @property
     def n(self) -> int:
@@ -220,6 +221,7 @@ class GainScheduledPD(SampleController):
         self.B_eff = np.array([a.B_eff for a in acts])
         self.J_worst = np.array([model.j_eff_range(k).worst for k in range(n)])
         self.last_gains = self.gains(model.q_home())
+        self._pending: tuple[np.ndarray, np.ndarray] | None = None
 
     def j_eff(self, q: np.ndarray) -> np.ndarray:
         if not self.schedule:
@@ -243,5 +245,5 @@ class GainScheduledPD(SampleController):
         return Kp * (s.y_ref - s.y) - Kd * s.y_dot
 
     def commit(self, u_applied: np.ndarray) -> None:
-        if getattr(self, "_pending", None) is not None:
+        if self._pending is not None:
             self.last_gains, self._pending = self._pending, None

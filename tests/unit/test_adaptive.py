@@ -308,3 +308,26 @@ def test_gain_scheduled_pd_is_refused_in_torque_mode():
     s = ControlSample("torque", np.ones(2))
     with pytest.raises(ValueError, match="voltage mode"):
         law.output_sample(s)
+
+
+def test_the_laws_on_the_puma_with_its_links_halved_in_the_model():
+    """The 6-joint arm (47 base parameters) about qn, one sine per joint (0.3 rad, 0.3 … 0.8 Hz), 4 s.
+    Measured max |e| in the fourth second: Slotine–Li (Λ = 10, K_D = 20, Γ = 0.5) 0.0098 rad
+    against 0.055 with Γ = 0 (×5.6); RLS + computed torque 0.0012 rad, its estimate only part of
+    the way (|â − β| at 58 % of the start: six sines do not excite 47 parameters)."""
+    puma_est = PUMA.variant(mass_scale=0.5)
+    ref = Sine(PUMA.poses["qn"], amplitude=0.3, frequency=np.array([0.3, 0.4, 0.5, 0.6, 0.7, 0.8]))
+    q0, qd0, _ = ref.sample(0.0)
+    sim = Simulator(PUMA, mode="torque", dt=T, coulomb=0)
+
+    def last_second(law):
+        res = sim.run(law, ref, 4.0, q0=q0, qd0=qd0)
+        assert res.stable
+        return np.abs(res.error[res.t >= 3.0]).max()
+
+    sl = [last_second(SlotineLi(puma_est, T, Lambda=10.0, KD=20.0, Gamma=G)) for G in (0.5, 0.0)]
+    assert sl[0] < sl[1] / 3
+    law = RLSComputedTorque(puma_est, T, Kp=100.0, Kd=20.0, P0=1.0)
+    assert last_second(law) < 3e-3
+    beta = law.true_parameters(PUMA)
+    assert 0.2 < np.linalg.norm(law.estimate - beta) / np.linalg.norm(law.a0 - beta) < 0.9
