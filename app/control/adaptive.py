@@ -74,6 +74,8 @@ class _AdaptiveLaw(SampleController):
         self.a0 = self.base.of(self.regressor.parameters()) if a0 is None else np.array(a0, float)
         if self.a0.shape != self.base.columns.shape:
             raise ValueError(f"a0 has {self.a0.size} values for {self.base.columns.size} base parameters")
+        if int(history_every) < 1:
+            raise ValueError(f"history_every must be an integer >= 1, got {history_every!r}")
         self.history_every = int(history_every)
         self.estimate = self.a0.copy()
         self._times: list[float] = []
