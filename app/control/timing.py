@@ -22,6 +22,7 @@ class TimedLaw:
         self.law = law
         self.period = law.period
         self.uses_sample = getattr(law, "uses_sample", False)
+        self.switches = getattr(law, "switches", False)
         self.steps, self.seconds = 0, 0.0
 
     @property

@@ -9,7 +9,9 @@ or, when the law's class says ``uses_sample = True``,
     u = law.output_sample(sample)                     # the whole measured state and reference
 and then law.commit(u_applied) with the command after saturation (minus the simulator's own
 feedforward, when one is given). The choice is made once per run, so the chapter I path
-costs what it always did.
+costs what it always did. A law whose class says ``switches = True`` (a discontinuous law, such
+as sliding mode with sign(s)) chatters by design: a bounded oscillation about its target is not
+reported as instability (growth still is).
 """
 from __future__ import annotations
 

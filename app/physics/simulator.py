@@ -300,11 +300,11 @@ class Simulator:
                         tau_m, tau_m / r, u_steps, saturated=(u_log != demand_log)[rows],
                         stuck=stuck_log[:end], stable=stable, t_unstable=t_bad, reason=reason)
         if stable and reference.duration <= res.t[-1] / 2:
-            _check_growth(res)
+            _check_growth(res, cycles_ok=bool(getattr(controller, "switches", False)))
         return res
 
 
-def _check_growth(res: SimResult) -> None:
+def _check_growth(res: SimResult, cycles_ok: bool = False) -> None:
     """Flag a loop that has not blown up but does not settle either. With the reference at rest
     over the second half of the run, compare the last quarter with the quarter before:
     - the error itself grows by 10 % while large (a real unstable pole, or a slow unstable swing), or
@@ -313,7 +313,9 @@ def _check_growth(res: SimResult) -> None:
       largest error): a limit cycle, as an unstable loop bounded by the drive's saturation shows.
     A joint still creeping towards its target (e.g. saturated to the end) is none of these, nor is
     a joint that static friction holds at some time of the last quarter: its stick–slip is bounded
-    by the friction (an integrator hunting), not an unstable loop."""
+    by the friction (an integrator hunting), not an unstable loop. cycles_ok: the law switches
+    (sliding mode's sign): a bounded oscillation that does not grow is its chattering, not
+    instability; growth beyond the chattering band still is."""
     e = res.error
     N = len(e)
     if N < 40:
@@ -328,7 +330,10 @@ def _check_growth(res: SimResult) -> None:
     oscillates = crossings >= 3
     drifts = (m4 > 1.1 * m3) & (m4 > 0.05 * scale) & (m4 > tiny)
     grows = oscillates & (a4 > 1.2 * a3) & (a4 > tiny)
-    cycles = oscillates & (a4 > 0.9 * a3) & (a4 > 0.05 * scale) & (scale > 0)
+    cycles = oscillates & (a4 > 0.9 * a3) & (not cycles_ok) & (a4 > 0.05 * scale) & (scale > 0)
+    if cycles_ok:   # chattering: its peaks wander within its band; growth must leave the band
+        drifts &= m4 - m3 > a3
+        grows &= a4 > 2.0 * a3
     bad = drifts | grows | cycles
     if res.stuck is not None:
         bad &= ~res.stuck[3 * N // 4:].any(axis=0)

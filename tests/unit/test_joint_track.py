@@ -16,7 +16,8 @@ def worst(**kw):
 
 def test_registered():
     assert get("joint-track") is TYPE
-    assert set(TYPE.controllers) == {"pd", "pid", "feedforward", "computed-torque", "pd-gravity"}
+    assert set(TYPE.controllers) == {"pd", "pid", "feedforward", "computed-torque", "pd-gravity",
+                                     "feedback-linearization", "sliding-mode"}
 
 
 def test_puma_computed_torque_beats_pd_and_feedforward_between():
@@ -114,7 +115,15 @@ def test_torque_mode_computed_torque_runs(capsys):
     (["--to", "qx"], ["qz", "qs"]),
     (["--to", "0,0,0"], ["needs 6"]),
     (["--to", "0,0,9,0,0,0"], ["-2.35619", "2.35619"]),
-    (["--set", "lut=1"], ["0", "2"]),
+    (["--controller", "computed-torque", "--set", "lut=1"], ["0", "2"]),
+    (["--set", "lut=10"], ["computed-torque"]),
+    (["--set", "wn=10"], ["feedback-linearization", "not pd"]),
+    (["--controller", "sliding-mode", "--set", "wn=10"], ["feedback-linearization"]),
+    (["--controller", "sliding-mode", "--mode", "torque", "--set", "lambda=0"], ["0.1", "500"]),
+    (["--controller", "sliding-mode", "--mode", "torque", "--set", "phi=-1"], ["0", "100"]),
+    (["--controller", "sliding-mode", "--mode", "torque", "--set", "K=1,2"], ["1 value or 6"]),
+    (["--controller", "feedback-linearization"], ["torque"]),
+    (["--controller", "feedback-linearization", "--mode", "torque", "--set", "Kp=100"], ["wn", "zeta"]),
 ])
 def test_refusals_exit_2(capsys, argv, words):
     code, out, err = _run(capsys, "--robot", "puma560", *argv)

@@ -29,7 +29,9 @@ TYPE = ExperimentType(
     choices={"controller": CONTROLLERS, "mode": MODES, "motion": MOTIONS}, quantities=QUANTITIES, from_lesson=from_lesson, analyse=analyse,
     run_job=run_job, simulation=simulation, values_of=values_of, cli=cli,
     choice_labels={"controller": {"pd": "PD", "pid": "PID", "feedforward": "PD + feedforward",
-                                  "computed-torque": "computed torque", "pd-gravity": "PD + gravity compensation"}})
+                                  "computed-torque": "computed torque", "pd-gravity": "PD + gravity compensation",
+                                  "feedback-linearization": "feedback linearization",
+                                  "sliding-mode": "sliding mode"}})
 
 __all__ = ["TYPE", "JointLoop", "resolve", "LinkFeedforward", "make_law", "QUANTITIES", "Analysis", "Simulation",
            "analyse", "from_lesson", "simulation", "values_of", "metrics", "motion", "rest_state", "robots",

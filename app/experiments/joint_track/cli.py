@@ -18,7 +18,18 @@ UNITS = {
              "torque mode: at the link, Kp N·m/rad, Kd N·m·s/rad, Ki N·m/(rad·s)",
     "poses": "rad at the link", "J_eff": "kg·m², motor side (worst case)", "B_eff": "N·m·s/rad, motor side",
     "times": "s", "payload": "kg", "us_per_step": "µs of wall clock per control step (this machine)",
+    "outer_loop": "feedback-linearization: Kp = wn² in 1/s², Kd = 2·zeta·wn in 1/s (gains on the joint "
+                  "accelerations); sliding-mode: no Kp, Kd (lambda 1/s, K N·m, phi rad/s, eta rad/s²)",
+    "sign_changes": "per joint, how often per second the command turns back (its increments change sign)",
+    "control_tv": "per joint, total variation Σ|Δu| of the command per second (N·m/s torque mode, V/s voltage)",
+    "error_envelope": "for each second of the run, the largest |e| of each joint, rad",
+    "V": "J (kg·m²/s²): V = ½ q̇ᵀD(q)q̇ + ½ εᵀKpε (+ U(q) for pd), over the hold after the move",
+    "sliding": "s = ė + Λe (rad/s): s_max, layer_bound φ/Λ (rad), reached_at (s), error_after_reach (rad), "
+               "model_error and K_needed (N·m) per joint",
 }
+OWNERS = {"wn": ("feedback-linearization",), "zeta": ("feedback-linearization",),
+          "lambda": ("sliding-mode",), "K": ("sliding-mode",), "eta": ("sliding-mode",), "phi": ("sliding-mode",),
+          "lut": ("computed-torque",), "gravity_only": ("computed-torque",)}
 
 
 def add_arguments(run: argparse.ArgumentParser) -> None:
@@ -78,13 +89,14 @@ def run(args: argparse.Namespace) -> dict:
     values = parse_set(args.set or [])
     if args.robot not in list_robots():
         raise ParamError(f"unknown robot {args.robot!r}; allowed: {', '.join(list_robots())}")
+    for name in values:
+        if name in OWNERS and args.controller not in OWNERS[name]:
+            raise ParamError(f"{name} belongs to the {' and '.join(OWNERS[name])} controller, not {args.controller}")
     if "lut" in values:
         values["lut"] = values["lut"] if values["lut"] != int(values["lut"]) else int(values["lut"])
     exp = load(args.robot, controller=args.controller, mode=args.mode, motion=args.motion,
                q_from=_pose_arg(args.q_from), q_to=_pose_arg(args.q_to), duration=args.duration, **values)
     exp, loops = resolve(exp)
-    if (exp.lut or exp.gravity_only) and exp.controller != "computed-torque":
-        raise ParamError("lut and gravity_only belong to the computed-torque controller")
     _, m, us = run_job(exp, loops)
     params = {"robot": exp.robot.name, "controller": exp.controller, "mode": exp.mode, "motion": exp.motion,
               "controller_model": "the robot file's nominal robot", "q_from": list(exp.q_from),
@@ -96,6 +108,12 @@ def run(args: argparse.Namespace) -> dict:
         params[name] = getattr(exp, name)
     if exp.motion == "sine":
         params.update(amplitude=list(exp.amplitude), frequency=list(exp.frequency))
+    if exp.controller == "feedback-linearization":
+        params.update(wn=list(exp.wn), zeta=list(exp.zeta))
+    if exp.controller == "sliding-mode":
+        params.update({"lambda": list(exp.lam), "K": list(exp.K), "phi": list(exp.phi), "eta": exp.eta})
+        for name in ("Kp", "Kd", "Ki"):
+            del params[name]
     return {"params": params, "metrics": m, "cost": {"us_per_step": us}, "units": UNITS}
 
 
@@ -106,12 +124,15 @@ def summary(out: dict) -> list[str]:
         return "  ".join(f"{x:10.4g}" for x in xs)
 
     lines = [f"joint-track  robot={p['robot']}  controller={p['controller']}  mode={p['mode']}  motion={p['motion']}"
-             f"  payload={p['payload']:g} kg  mass_scale={p['mass_scale']:g}",
-             f"  {'Kp':<14}{row(p['Kp'])}", f"  {'Kd':<14}{row(p['Kd'])}"]
+             f"  payload={p['payload']:g} kg  mass_scale={p['mass_scale']:g}"]
+    for key in ("Kp", "Kd", "wn", "zeta", "lambda", "K", "phi"):
+        if key in p:
+            lines.append(f"  {key:<14}{row(p[key])}")
     if p["controller"] == "pid":
         lines.append(f"  {'Ki':<14}{row(p['Ki'])}")
     lines.append(f"simulated ({p['simulated']:g} s, stable={m['stable']}, saturated={m['saturated']}):")
-    for key in ("max_error", "rms_error", "final_error", "peak_torque", "peak_voltage"):
+    for key in ("max_error", "rms_error", "final_error", "peak_torque", "peak_voltage", "sign_changes", "control_tv",
+                "K_needed", "error_after_reach"):
         if key in m:
             lines.append(f"  {key:<14}{row(m[key])}")
     lines.append(f"  controller cost {out['cost']['us_per_step']:.3g} µs per step")

@@ -20,11 +20,14 @@ import math
 import numpy as np
 
 from app.experiments.joint_step.design import critical_kd, default_gains
-from app.experiments.joint_track.spec import CONTROLLERS, MODES, MOTIONS, PARAMS, JointTrack
+from app.experiments.joint_track.spec import CONTROLLERS, FIELD, MODES, MOTIONS, PARAMS, TORQUE_ONLY, JointTrack
 from app.params import ParamError
+from app.references import Quintic, Sine
 from app.physics.robot import Robot
 
 DEFAULT_TARGET = {"puma560": "qs"}   # else: the first named pose that differs from home
+OWN_GAINS = {"feedback-linearization": "wn and zeta (Kp = wn², Kd = 2·zeta·wn)",
+             "sliding-mode": "lambda, K and phi"}
 
 
 @dataclass(frozen=True)
@@ -95,8 +98,13 @@ def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
         raise ParamError(f"lut = {exp.lut:g} must be 0 (online) or a whole number of table points >= 2")
     if exp.gravity_only not in (0, 1):
         raise ParamError(f"gravity_only = {exp.gravity_only:g}: allowed 0 or 1")
-    if exp.controller == "pd-gravity" and exp.mode != "torque":
-        raise ParamError("pd-gravity (PD + ĝ(q), course I.4.1) acts with joint torques: use mode torque (--mode torque)")
+    if exp.controller in TORQUE_ONLY and exp.mode != "torque":
+        raise ParamError(f"{exp.controller} (course I.4) acts with joint torques on the whole arm: "
+                         f"use mode torque (--mode torque)")
+    PARAMS["eta"].check(float(exp.eta))
+    wn, zeta, lam, phi = (per_joint(name, getattr(exp, FIELD.get(name, name)), n)
+                          for name in ("wn", "zeta", "lambda", "phi"))
+    K = None if exp.K is None else per_joint("K", exp.K, n)
     if exp.Ki is not None and exp.controller != "pid" and np.any(np.asarray(exp.Ki, float) != 0):
         raise ParamError("Ki belongs to the pid controller; allowed for " + exp.controller + ": Kp, Kd")
     if not 0 < exp.duration <= 60:
@@ -116,14 +124,53 @@ def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
         check_limits(robot, c + a, "the sine's upper swing (--from + amplitude)")
         check_limits(robot, c - a, "the sine's lower swing (--from − amplitude)")
     loops = design_loops(exp, robot)
+    if exp.controller in OWN_GAINS:   # its K_p, K_d come from its own parameters (a resolved request repeats them)
+        for name in ("Kp", "Kd"):
+            given = getattr(exp, name)
+            if given is not None and per_joint(name, given, n) != tuple(getattr(lp, name) for lp in loops):
+                raise ParamError(f"{exp.controller} sets its gains by {OWN_GAINS[exp.controller]}: "
+                                 f"{name} is not its parameter")
     exp = replace(exp, q_from=q_from, q_to=q_to, amplitude=amp, frequency=freq, lut=int(exp.lut),
+                  wn=wn, zeta=zeta, lam=lam, K=K, phi=phi,
                   Kp=tuple(lp.Kp for lp in loops), Kd=tuple(lp.Kd for lp in loops),
                   Ki=tuple(lp.Ki for lp in loops))
+    if exp.K is None and exp.controller == "sliding-mode":
+        exp = replace(exp, K=switching_gain(exp))
     return exp, loops
 
 
+def motion(exp: JointTrack):
+    """(reference, seconds simulated, end of the planned motion): a quintic runs T_move +
+    duration seconds and ends at T_move; a sine runs `duration` seconds and never ends."""
+    if exp.motion == "sine":
+        return Sine(np.array(exp.q_from), np.array(exp.amplitude), np.array(exp.frequency)), exp.duration, exp.duration
+    return Quintic(np.array(exp.q_from), np.array(exp.q_to), T=exp.T_move), exp.T_move + exp.duration, exp.T_move
+
+
+def switching_gain(exp: JointTrack, samples: int = 64) -> tuple[float, ...]:
+    """Sliding mode's default K: K_k = F_k + η max d̂_kk along the motion, with F_k = max |ĝ_k(q*)|,
+    the switching gain of the reaching condition for a model whose gravity may be wrong by up to
+    100 % (the nominal model's D̂ with its rotors; a resolved request)."""
+    ref, total, _ = motion(exp)
+    model = exp.robot.variant()
+    F, d = np.zeros(model.nq), np.zeros(model.nq)
+    arm = [a.armature for a in model.actuators]
+    for q in ref.sample_many(np.linspace(0.0, total, samples))[0]:
+        F = np.maximum(F, np.abs(model.gravity(q)))
+        d = np.maximum(d, np.diag(model.mass_matrix(q)) + arm)
+    return tuple(float(x) for x in F + exp.eta * d)
+
+
 def design_loops(exp: JointTrack, robot: Robot) -> tuple[JointLoop, ...]:
+    """Each joint's loop; for feedback linearization its outer loop (K_p = ω_n² in 1/s², K_d =
+    2ζω_n in 1/s, gains on accelerations), for sliding mode no PD (K_p = K_d = 0: Λ, K, φ)."""
     n = robot.nq
+    if exp.controller in OWN_GAINS:
+        wn, zeta = (np.array(per_joint(name, getattr(exp, name), n)) for name in ("wn", "zeta"))
+        fl = exp.controller == "feedback-linearization"
+        return tuple(JointLoop(Kp=float(wn[k]**2) if fl else 0.0, Kd=float(2 * zeta[k] * wn[k]) if fl else 0.0,
+                               Ki=0.0, J_eff=float(robot.j_eff_range(k).worst), B_eff=float(a.B_eff), r=float(a.r))
+                     for k, a in enumerate(robot.actuators))
     given = {g: (None if getattr(exp, g) is None else per_joint(g, getattr(exp, g), n)) for g in ("Kp", "Kd", "Ki")}
     pid = exp.controller == "pid"
     loops = []

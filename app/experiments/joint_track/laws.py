@@ -14,6 +14,7 @@ LinkFeedforward below: τ = Kp(q* − q) − Kd q̇ + τ_ff, at the link, with
 The Kd q̇* term turns the tachometer's −Kd q̇ into Kd (q̇* − q̇), as xi1 does in voltage mode.
 
 pd-gravity (torque mode, course I.4.1): τ = Kp(q* − q) − Kd q̇ + ĝ(q), gravity at the measured q.
+feedback-linearization and sliding-mode (torque mode, I.4.2–I.4.3): app.control.multivariable.
 """
 from __future__ import annotations
 
@@ -22,6 +23,7 @@ import numpy as np
 from app.control import (PID, ComputedTorque, Feedforward, GravityOnly, LookupTable, NewtonEuler, PDTacho,
                          SampleController)
 from app.control.computed_torque import resolve_j_eff
+from app.control.multivariable import FeedbackLinearization, SlidingMode
 from app.physics.law import ControlSample
 
 
@@ -97,6 +99,10 @@ def xi2_source(exp, model, reference, t_end: float):
 
 def make_law(exp, loops, model, reference, t_end: float):
     """The law of a resolved request (its gains in the mode's units) on the controller's model."""
+    if exp.controller == "feedback-linearization":
+        return FeedbackLinearization(exp.period, model, exp.wn, exp.zeta)
+    if exp.controller == "sliding-mode":
+        return SlidingMode(exp.period, model, exp.lam, exp.K, exp.phi)
     Kp = np.array([lp.Kp for lp in loops])
     Kd = np.array([lp.Kd for lp in loops])
     if exp.controller == "pid":

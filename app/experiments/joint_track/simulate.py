@@ -6,12 +6,13 @@ from __future__ import annotations
 import numpy as np
 
 from app.control import TimedLaw
-from app.experiments.joint_track.design import resolve
+from app.experiments.joint_track.chattering import control_metrics, error_envelope, sliding_metrics
+from app.experiments.joint_track.design import OWN_GAINS, motion, resolve
 from app.experiments.joint_track.lyapunov import hold_metrics, holds_lyapunov
 from app.experiments.joint_track.laws import make_law
 from app.experiments.joint_track.spec import JointTrack
+from app.physics.law import ControlSample
 from app.physics.simulator import SimResult, Simulator
-from app.references import Quintic, Sine
 
 
 def robots(exp: JointTrack):
@@ -20,15 +21,31 @@ def robots(exp: JointTrack):
     return exp.robot.variant(exp.payload, exp.mass_scale), exp.robot.variant()
 
 
-def motion(exp: JointTrack):
-    """(reference, seconds simulated, end of the planned motion): a quintic runs T_move +
-    duration seconds and ends at T_move; a sine runs `duration` seconds and never ends."""
-    if exp.motion == "sine":
-        return Sine(np.array(exp.q_from), np.array(exp.amplitude), np.array(exp.frequency)), exp.duration, exp.duration
-    return Quintic(np.array(exp.q_from), np.array(exp.q_to), T=exp.T_move), exp.T_move + exp.duration, exp.T_move
+def rest_of_law(law, plant, q_star, tol: float = 1e-12):
+    """The q where a stateless torque-mode law, holding q* at rest, gives the simulated arm's
+    gravity: law(q) = g(q), by Newton with a difference Jacobian; None if it does not converge."""
+    s = ControlSample("torque", np.ones(plant.nq))
+    s.q_ref = np.array(q_star, float)
+
+    def f(q):
+        s.q, s.y = q, q
+        return law.output_sample(s) - plant.gravity(q)
+
+    q = s.q_ref.copy()
+    for _ in range(50):
+        r = f(q)
+        if np.max(np.abs(r)) < tol * (1 + np.max(np.abs(plant.gravity(q)))):
+            return q
+        h = 1e-7
+        J = np.column_stack([(f(q + h * np.eye(len(q))[k]) - r) / h for k in range(len(q))])
+        try:
+            q = q - np.linalg.solve(J, r)
+        except np.linalg.LinAlgError:
+            return None
+    return None
 
 
-def rest_state(exp: JointTrack, loops, plant, model):
+def rest_state(exp: JointTrack, loops, plant, model, law=None):
     """Where the arm rests under its loop while q* = q_from holds, before the motion: (q, i, the
     PID's integral term or None), or None when no such rest is found (the arm then starts at
     q_from with no current).
@@ -38,7 +55,8 @@ def rest_state(exp: JointTrack, loops, plant, model):
     nothing for pd and feedforward), so q = q* − (r/Kp)((R r/K_m) g(q) − xi) in volts (r = 1,
     R r/K_m = 1 in torque mode), solved by fixed-point iteration; pd-gravity adds ĝ(q) of the model
     at the resting q itself (torque mode: at q* exactly when the model is exact). A PID's integrator carries the
-    whole holding command: the arm rests at q* exactly."""
+    whole holding command: the arm rests at q* exactly. The I.4 laws on the whole arm
+    (feedback-linearization, sliding-mode) are solved as they are: law(q, q̇ = 0) = g(q) by Newton."""
     q0 = np.array(exp.q_from)
     acts = plant.actuators
     volts = exp.mode == "voltage"
@@ -48,6 +66,9 @@ def rest_state(exp: JointTrack, loops, plant, model):
     if exp.controller == "pid" and all(lp.Ki > 0 for lp in loops):
         g = plant.gravity(q0)
         return q0, to_i * g, hold * g
+    if exp.controller in OWN_GAINS:
+        q = rest_of_law(law, plant, q0) if law is not None else None
+        return None if q is None else (q, to_i * plant.gravity(q), None)
     Kp = np.array([lp.Kp for lp in loops])
     if np.any(Kp <= 0):
         return None
@@ -70,7 +91,7 @@ def simulate(exp: JointTrack, loops, follow=None) -> tuple[SimResult, float]:
     plant, model = robots(exp)
     ref, total, t_end = motion(exp) if follow is None else follow
     law = make_law(exp, loops, model, ref, t_end)
-    rest = rest_state(exp, loops, plant, model)
+    rest = rest_state(exp, loops, plant, model, law)
     q0, i0 = (np.array(exp.q_from), None) if rest is None else rest[:2]
     if rest is not None and rest[2] is not None:
         law.integral0 = rest[2]
@@ -105,6 +126,9 @@ def run_job(exp: JointTrack, extra=None) -> tuple[SimResult, dict, float]:
         exp, extra = resolve(exp)
     res, us = simulate(exp, tuple(extra))
     m = metrics(exp, res)
+    m.update(control_metrics(res, exp), error_envelope=error_envelope(res))
     if holds_lyapunov(exp, res):
         m.update(hold_metrics(exp, res, robots(exp)[0], tuple(extra)))
+    if exp.controller == "sliding-mode" and res.stable:
+        m.update(sliding_metrics(exp, res, motion(exp)[0], *robots(exp)))
     return res, m, us

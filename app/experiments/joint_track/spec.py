@@ -1,12 +1,13 @@
-"""joint-track, the experiment of chapter I.3: the whole arm follows a joint-space motion (a
-quintic from one pose to another in T_move, or a sinusoid per joint), every joint under its own
-controller, in voltage mode (DC motors through the gears; gains motor side in V/rad, V·s/rad,
+"""joint-track, the experiment of chapters I.3–I.4: the whole arm follows a joint-space motion (a
+quintic from one pose to another in T_move, or a sinusoid per joint), under independent joint
+controllers (I.3) or a multivariable law on the whole arm (I.4: pd-gravity,
+feedback-linearization, sliding-mode; torque mode only), in voltage mode (DC motors through the gears; gains motor side in V/rad, V·s/rad,
 V/(rad·s)) or torque mode (ideal joint torques; gains at the link in N·m/rad, N·m·s/rad,
 N·m/(rad·s)).
 
 Model mismatch: the SIMULATED robot carries an unmodelled payload (kg, a point mass at the end
 effector) and a scale on its link masses and inertias (mass_scale); the CONTROLLER's model (the
-gains' J_eff, xi1, xi2) is always the robot file's nominal robot.
+gains' J_eff, xi1, xi2, the I.4 laws' D̂, Ĉ, ĝ) is always the robot file's nominal robot.
 
 This module: what the experiment accepts and the request itself, JointTrack.
 """
@@ -17,10 +18,13 @@ from dataclasses import dataclass
 from app.params import ParamSpec
 from app.physics.robot import Robot, load_robot
 
-CONTROLLERS = ("pd", "pid", "feedforward", "computed-torque", "pd-gravity")
+CONTROLLERS = ("pd", "pid", "feedforward", "computed-torque", "pd-gravity", "feedback-linearization",
+               "sliding-mode")
+TORQUE_ONLY = ("pd-gravity", "feedback-linearization", "sliding-mode")   # laws at the link, in N·m
+
 MOTIONS = ("quintic", "sine")
 MODES = ("voltage", "torque")
-PER_JOINT = ("Kp", "Kd", "Ki", "amplitude", "frequency")   # one value, or one per joint
+PER_JOINT = ("Kp", "Kd", "Ki", "amplitude", "frequency", "wn", "zeta", "lambda", "K", "phi")   # one value, or one per joint
 
 PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("Kp", 0.0, 1e5, "V/rad | N·m/rad", "proportional gain (voltage: motor side; torque: link)"),
@@ -38,7 +42,15 @@ PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("period", 1e-4, 0.05, "s", "controller sampling period"),
     ParamSpec("dt", 1e-5, 0.01, "s", "simulation time step"),
     ParamSpec("coulomb", 0.0, 1.0, "", "scale of the Coulomb friction (0 = off, 1 = the robot file's)"),
+    ParamSpec("wn", 0.1, 500.0, "rad/s", "feedback linearization: the outer loop's ω_n (K_p = ω_n²)"),
+    ParamSpec("zeta", 0.0, 10.0, "", "feedback linearization: the outer loop's ζ (K_d = 2ζω_n)"),
+    ParamSpec("lambda", 0.1, 500.0, "1/s", "sliding mode: Λ of the surface s = ė + Λe"),
+    ParamSpec("K", 0.0, 1e4, "N·m", "sliding mode: the switching gain"),
+    ParamSpec("eta", 0.0, 1e4, "rad/s²", "sliding mode: the reaching rate η of ½ d(s²)/dt ≤ −η|s| "
+                                         "(sets the switching gain needed, a readout)"),
+    ParamSpec("phi", 0.0, 100.0, "rad/s", "sliding mode: the boundary layer |s| ≤ φ of sat(s/φ) (0 = sign(s))"),
 )}
+FIELD = {"lambda": "lam"}    # a parameter whose dataclass field has another name (lambda is Python's)
 
 Floats = tuple[float, ...]
 
@@ -66,7 +78,18 @@ class JointTrack:
     period: float = 1e-3
     dt: float = 1e-3
     coulomb: float = 1.0
+    wn: float | Floats = 20.0          # feedback linearization
+    zeta: float | Floats = 1.0
+    lam: float | Floats = 20.0         # sliding mode (`lambda` on the command line and in lessons)
+    K: float | Floats | None = None    # None: sized by the reaching condition (design.switching_gain)
+    eta: float = 10.0
+    phi: float | Floats = 0.1
+
+
+def fields(values: dict) -> dict:
+    """Parameter names → JointTrack field names (lambda → lam)."""
+    return {FIELD.get(k, k): v for k, v in values.items()}
 
 
 def load(robot: str, **kw) -> JointTrack:
-    return JointTrack(robot=load_robot(robot), **kw)
+    return JointTrack(robot=load_robot(robot), **fields(kw))
