@@ -1,4 +1,5 @@
-"""Reference motions with their derivatives: step, ramp, sine, quintic and trapezoidal point-to-point.
+"""Reference motions with their derivatives: step, ramp, sine (and a sum of sines), quintic and
+trapezoidal point-to-point.
 
 Every reference is vectorised over joints (q0, q1 are arrays of shape (n,) or scalars) and
 returns (value, first derivative, second derivative) at time t. Before its start time t0 a
@@ -155,6 +156,28 @@ class Sine(Reference):
         A = self.amplitude
         return (self.q0 + A * np.sin(phase), np.where(on, A * w * np.cos(phase), 0.0),
                 -A * w**2 * np.sin(phase))
+
+    @property
+    def duration(self) -> float:
+        return math.inf
+
+
+class SumOfSines(Reference):
+    """q0 + Σ_i A_i sin(2π f_i t) per joint, with the exact derivatives: a motion rich in
+    frequencies (persistently exciting, for the adaptive laws). terms: (amplitude, frequency)
+    pairs, each a scalar or one value per joint."""
+
+    def __init__(self, q0, terms) -> None:
+        self.q0 = _arr(q0)
+        self.parts = [Sine(self.q0, amplitude=A, frequency=f) for A, f in terms]
+
+    def sample_many(self, ts):
+        rows = [p.sample_many(ts) for p in self.parts]
+        return (sum(r[0] - self.q0 for r in rows) + self.q0, sum(r[1] for r in rows), sum(r[2] for r in rows))
+
+    def sample(self, t: float):
+        q, v, a = self.sample_many(np.array([t]))
+        return q[0], v[0], a[0]
 
     @property
     def duration(self) -> float:

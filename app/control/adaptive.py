@@ -221,6 +221,7 @@ class GainScheduledPD(SampleController):
         acts = model.actuators
         self._R_Km = np.array([a.R / a.Km for a in acts])
         self.B_eff = np.array([a.B_eff for a in acts])
+        self._Jm, self._r2 = np.array([a.Jm for a in acts]), np.array([a.r**2 for a in acts])
         self.J_worst = np.array([model.j_eff_range(k).worst for k in range(n)])
         self.last_gains = self.gains(model.q_home())
         self._pending: tuple[np.ndarray, np.ndarray] | None = None
@@ -228,7 +229,7 @@ class GainScheduledPD(SampleController):
     def j_eff(self, q: np.ndarray) -> np.ndarray:
         if not self.schedule:
             return self.J_worst
-        return np.array([self.model.j_eff(k, q) for k in range(self.model.nq)])
+        return self._Jm + self._r2 * np.diag(self.model.mass_matrix(q))    # J_m + r² d_kk(q), every joint
 
     def gains(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         J = self.j_eff(q)

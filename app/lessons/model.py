@@ -15,6 +15,7 @@ VIEW_NAMES += ("structure_compare", "pole_zero", "voltage", "voltage_filter", "r
 VIEW_NAMES += ("block_diagram", "tracking_error", "xi2_parts", "table_error", "track_readout", "ziegler_nichols", "ramp_laws", "pd_lead", "friction",
                "joint_data")
 VIEW_NAMES += ("task_arm", "path_error", "task_readout", "pose_arm", "sigma_q2", "pose_readout")
+VIEW_NAMES += ("lyapunov_hold", "rest_error_kp", "rest_readout")
 
 # Buttons a lesson may offer (`actions:`, shown by the view "actions"), each with the sliders it
 # sets; app/ui/views/pd.py ACTION_RULES implements exactly these (a unit test checks).

@@ -17,7 +17,7 @@ from app.analysis.joint_loop import JointLoop, zeta_wn
 from app.physics.law import ControlSample
 from app.physics.robot import load_robot
 from app.physics.simulator import Simulator
-from app.references import Quintic, Reference, Sine, Step
+from app.references import Quintic, Sine, Step, SumOfSines
 
 PLANAR = load_robot("planar2r")
 PUMA = load_robot("puma560")
@@ -119,27 +119,6 @@ def test_base_regressor_reproduces_the_torque_and_is_maximal(robot, count):
 
 
 # --- the adaptive laws on the simulated planar 2R ------------------------------------------------
-class SumOfSines(Reference):
-    """q0 + Σ_i A_i sin(2π f_i t), per joint, with its exact derivatives."""
-
-    def __init__(self, q0, terms):
-        self.parts = [Sine(q0, amplitude=A, frequency=f) for A, f in terms]
-        self.q0 = np.asarray(q0, float)
-
-    def sample_many(self, ts):
-        rows = [p.sample_many(ts) for p in self.parts]
-        q = sum(r[0] - self.q0 for r in rows) + self.q0
-        return q, sum(r[1] for r in rows), sum(r[2] for r in rows)
-
-    def sample(self, t):
-        q, v, a = self.sample_many(np.array([t]))
-        return q[0], v[0], a[0]
-
-    @property
-    def duration(self):
-        return math.inf
-
-
 Q0 = PLANAR.q_home()
 EXCITING = SumOfSines(Q0, [((0.5, 0.6), (0.3, 0.5)), ((0.3, 0.3), (0.9, 1.3))])
 POOR = Sine(Q0, amplitude=(0.0, 0.3), frequency=0.2)      # one slow sine, joint 2 only

@@ -17,7 +17,8 @@ def worst(**kw):
 def test_registered():
     assert get("joint-track") is TYPE
     assert set(TYPE.controllers) == {"pd", "pid", "feedforward", "computed-torque", "pd-gravity",
-                                     "feedback-linearization", "sliding-mode"}
+                                     "feedback-linearization", "sliding-mode", "adaptive-slotine-li", "adaptive-rls",
+                                     "gain-scheduled"}
 
 
 def test_puma_computed_torque_beats_pd_and_feedforward_between():

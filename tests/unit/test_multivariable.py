@@ -11,7 +11,7 @@ import pytest
 
 from app.control.multivariable import FeedbackLinearization, RigidModel, SlidingMode
 from app.experiments.joint_track import load, motion, resolve, run_job
-from app.experiments.joint_track.chattering import control_metrics, error_envelope, reach_index, surface
+from app.experiments.joint_track.chattering import control_metrics, reach_index, surface
 from app.physics.robot import load_robot
 from app.physics.simulator import Simulator
 from app.references import Quintic

@@ -24,12 +24,16 @@ UNITS = {
     "control_tv": "per joint, total variation Σ|Δu| of the command per second (N·m/s torque mode, V/s voltage)",
     "error_envelope": "for each second of the run, the largest |e| of each joint, rad",
     "V": "J (kg·m²/s²): V = ½ q̇ᵀD(q)q̇ + ½ εᵀKpε (+ U(q) for pd), over the hold after the move",
+    "estimates": "adaptive laws: the base parameters (combinations the motion can tell apart; kg, kg·m, kg·m², "
+                 "N·m·s/rad), names, true (the simulated arm's), initial (the model's), final",
     "sliding": "s = ė + Λe (rad/s): s_max, layer_bound φ/Λ (rad), reached_at (s), error_after_reach (rad), "
                "model_error and K_needed (N·m) per joint",
 }
-OWNERS = {"wn": ("feedback-linearization",), "zeta": ("feedback-linearization",),
-          "lambda": ("sliding-mode",), "K": ("sliding-mode",), "eta": ("sliding-mode",), "phi": ("sliding-mode",),
-          "lut": ("computed-torque",), "gravity_only": ("computed-torque",)}
+OWNERS = {"wn": ("feedback-linearization", "adaptive-rls", "gain-scheduled"),
+          "zeta": ("feedback-linearization", "adaptive-rls", "gain-scheduled"),
+          "lambda": ("sliding-mode", "adaptive-slotine-li"), "K": ("sliding-mode",), "eta": ("sliding-mode",),
+          "phi": ("sliding-mode",), "gamma": ("adaptive-slotine-li",), "forgetting": ("adaptive-rls",),
+          "schedule": ("gain-scheduled",), "lut": ("computed-torque",), "gravity_only": ("computed-torque",)}
 
 
 def add_arguments(run: argparse.ArgumentParser) -> None:
@@ -91,7 +95,7 @@ def run(args: argparse.Namespace) -> dict:
         raise ParamError(f"unknown robot {args.robot!r}; allowed: {', '.join(list_robots())}")
     for name in values:
         if name in OWNERS and args.controller not in OWNERS[name]:
-            raise ParamError(f"{name} belongs to the {' and '.join(OWNERS[name])} controller, not {args.controller}")
+            raise ParamError(f"{name} belongs to the {', '.join(OWNERS[name])} controller, not {args.controller}")
     if "lut" in values:
         values["lut"] = values["lut"] if values["lut"] != int(values["lut"]) else int(values["lut"])
     exp = load(args.robot, controller=args.controller, mode=args.mode, motion=args.motion,
@@ -108,13 +112,27 @@ def run(args: argparse.Namespace) -> dict:
         params[name] = getattr(exp, name)
     if exp.motion == "sine":
         params.update(amplitude=list(exp.amplitude), frequency=list(exp.frequency))
-    if exp.controller == "feedback-linearization":
+    if exp.controller in ("feedback-linearization", "adaptive-rls", "gain-scheduled"):
         params.update(wn=list(exp.wn), zeta=list(exp.zeta))
+    if exp.controller == "adaptive-slotine-li":
+        params.update({"lambda": list(exp.lam), "gamma": exp.gamma, "K_D": params.pop("Kd")})
+        del params["Kp"], params["Ki"]
+    if exp.controller == "adaptive-rls":
+        params["forgetting"] = exp.forgetting
+    if exp.controller == "gain-scheduled":
+        params.update(schedule=exp.schedule, gains_at="the start pose (they follow J_eff(q) when schedule = 1)")
+    if exp.motion == "sine" and any(exp.amplitude2):
+        params.update(amplitude2=list(exp.amplitude2), frequency2=list(exp.frequency2))
     if exp.controller == "sliding-mode":
         params.update({"lambda": list(exp.lam), "K": list(exp.K), "phi": list(exp.phi), "eta": exp.eta})
         for name in ("Kp", "Kd", "Ki"):
             del params[name]
-    return {"params": params, "metrics": m, "cost": {"us_per_step": us}, "units": UNITS}
+    out = {"params": params, "metrics": m, "cost": {"us_per_step": us}, "units": UNITS}
+    if "estimates" in m:
+        est = m.pop("estimates")
+        est.pop("history")
+        out["estimates"] = est
+    return out
 
 
 def summary(out: dict) -> list[str]:
@@ -125,7 +143,7 @@ def summary(out: dict) -> list[str]:
 
     lines = [f"joint-track  robot={p['robot']}  controller={p['controller']}  mode={p['mode']}  motion={p['motion']}"
              f"  payload={p['payload']:g} kg  mass_scale={p['mass_scale']:g}"]
-    for key in ("Kp", "Kd", "wn", "zeta", "lambda", "K", "phi"):
+    for key in ("Kp", "Kd", "K_D", "wn", "zeta", "lambda", "K", "phi"):
         if key in p:
             lines.append(f"  {key:<14}{row(p[key])}")
     if p["controller"] == "pid":
@@ -135,5 +153,10 @@ def summary(out: dict) -> list[str]:
                 "K_needed", "error_after_reach"):
         if key in m:
             lines.append(f"  {key:<14}{row(m[key])}")
+    if "estimates" in out:
+        e = out["estimates"]
+        lines.append(f"  estimates ({len(e['names'])} base parameters): {'name':<28}{'true':>10}{'initial':>10}{'final':>10}")
+        lines += [f"    {n:<52}{t:10.4g}{i:10.4g}{f:10.4g}" for n, t, i, f in zip(e["names"], e["true"], e["initial"],
+                                                                              e["final"])]
     lines.append(f"  controller cost {out['cost']['us_per_step']:.3g} µs per step")
     return lines

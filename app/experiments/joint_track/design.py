@@ -19,15 +19,20 @@ import math
 
 import numpy as np
 
+from app.control.adaptive import GainScheduledPD
 from app.experiments.joint_step.design import critical_kd, default_gains
-from app.experiments.joint_track.spec import CONTROLLERS, FIELD, MODES, MOTIONS, PARAMS, TORQUE_ONLY, JointTrack
+from app.experiments.joint_track.spec import (CONTROLLERS, FIELD, MODES, MOTIONS, PARAMS, TORQUE_ONLY, VOLTAGE_ONLY,
+                                             JointTrack)
 from app.params import ParamError
-from app.references import Quintic, Sine
+from app.references import Quintic, Sine, SumOfSines
 from app.physics.robot import Robot
 
 DEFAULT_TARGET = {"puma560": "qs"}   # else: the first named pose that differs from home
 OWN_GAINS = {"feedback-linearization": "wn and zeta (Kp = wn², Kd = 2·zeta·wn)",
-             "sliding-mode": "lambda, K and phi"}
+             "sliding-mode": "lambda, K and phi",
+             "adaptive-slotine-li": "lambda, gamma and Kd (its K_D)",
+             "adaptive-rls": "wn and zeta (Kp = wn², Kd = 2·zeta·wn) and forgetting",
+             "gain-scheduled": "wn and zeta (Kp, Kd from J_eff(q))"}
 
 
 @dataclass(frozen=True)
@@ -101,6 +106,12 @@ def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
     if exp.controller in TORQUE_ONLY and exp.mode != "torque":
         raise ParamError(f"{exp.controller} (course I.4) acts with joint torques on the whole arm: "
                          f"use mode torque (--mode torque)")
+    if exp.controller in VOLTAGE_ONLY and exp.mode != "voltage":
+        raise ParamError(f"{exp.controller} is a PD per motor, in volts: use mode voltage (--mode voltage)")
+    for name in ("gamma", "forgetting", "schedule"):
+        PARAMS[name].check(float(getattr(exp, name)))
+    if exp.schedule not in (0, 1):
+        raise ParamError(f"schedule = {exp.schedule:g}: allowed 0 (fixed worst-case gains) or 1 (scheduled)")
     PARAMS["eta"].check(float(exp.eta))
     wn, zeta, lam, phi = (per_joint(name, getattr(exp, FIELD.get(name, name)), n)
                           for name in ("wn", "zeta", "lambda", "phi"))
@@ -114,15 +125,16 @@ def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
         raise ParamError(f"period = {exp.period:g} s must be a whole multiple of dt = {exp.dt:g} s")
     q_from = pose(robot, robot.home if exp.q_from is None else exp.q_from, "the start pose (--from)")
     amp, freq = per_joint("amplitude", exp.amplitude, n), per_joint("frequency", exp.frequency, n)
+    amp2, freq2 = per_joint("amplitude2", exp.amplitude2, n), per_joint("frequency2", exp.frequency2, n)
     if exp.motion == "quintic":
         q_to = pose(robot, default_target(robot) if exp.q_to is None else exp.q_to, "the target pose (--to)")
     else:
         if exp.q_to is not None:
             raise ParamError("motion sine swings about --from (its centre): --to is for motion quintic")
         q_to = None
-        c, a = np.array(q_from), np.abs(amp)
-        check_limits(robot, c + a, "the sine's upper swing (--from + amplitude)")
-        check_limits(robot, c - a, "the sine's lower swing (--from − amplitude)")
+        c, a = np.array(q_from), np.abs(amp) + np.abs(amp2)
+        check_limits(robot, c + a, "the sine's upper swing (--from + amplitude + amplitude2)")
+        check_limits(robot, c - a, "the sine's lower swing (--from − amplitude − amplitude2)")
     loops = design_loops(exp, robot)
     if exp.controller in OWN_GAINS:   # its K_p, K_d come from its own parameters (a resolved request repeats them)
         for name in ("Kp", "Kd"):
@@ -130,7 +142,8 @@ def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
             if given is not None and per_joint(name, given, n) != tuple(getattr(lp, name) for lp in loops):
                 raise ParamError(f"{exp.controller} sets its gains by {OWN_GAINS[exp.controller]}: "
                                  f"{name} is not its parameter")
-    exp = replace(exp, q_from=q_from, q_to=q_to, amplitude=amp, frequency=freq, lut=int(exp.lut),
+    exp = replace(exp, q_from=q_from, q_to=q_to, amplitude=amp, frequency=freq, amplitude2=amp2, frequency2=freq2,
+                  lut=int(exp.lut),
                   wn=wn, zeta=zeta, lam=lam, K=K, phi=phi,
                   Kp=tuple(lp.Kp for lp in loops), Kd=tuple(lp.Kd for lp in loops),
                   Ki=tuple(lp.Ki for lp in loops))
@@ -141,9 +154,14 @@ def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
 
 def motion(exp: JointTrack):
     """(reference, seconds simulated, end of the planned motion): a quintic runs T_move +
-    duration seconds and ends at T_move; a sine runs `duration` seconds and never ends."""
+    duration seconds and ends at T_move; a sine (plus a second one when amplitude2 ≠ 0) runs
+    `duration` seconds and never ends."""
     if exp.motion == "sine":
-        return Sine(np.array(exp.q_from), np.array(exp.amplitude), np.array(exp.frequency)), exp.duration, exp.duration
+        q0 = np.array(exp.q_from)
+        sine = Sine(q0, np.array(exp.amplitude), np.array(exp.frequency))
+        if np.any(np.asarray(exp.amplitude2) != 0):
+            sine = SumOfSines(q0, [(exp.amplitude, exp.frequency), (exp.amplitude2, exp.frequency2)])
+        return sine, exp.duration, exp.duration
     return Quintic(np.array(exp.q_from), np.array(exp.q_to), T=exp.T_move), exp.T_move + exp.duration, exp.T_move
 
 
@@ -153,12 +171,44 @@ def switching_gain(exp: JointTrack, samples: int = 64) -> tuple[float, ...]:
     100 % (the nominal model's D̂ with its rotors; a resolved request)."""
     ref, total, _ = motion(exp)
     model = exp.robot.variant()
-    F, d = np.zeros(model.nq), np.zeros(model.nq)
-    arm = [a.armature for a in model.actuators]
-    for q in ref.sample_many(np.linspace(0.0, total, samples))[0]:
-        F = np.maximum(F, np.abs(model.gravity(q)))
-        d = np.maximum(d, np.diag(model.mass_matrix(q)) + arm)
-    return tuple(float(x) for x in F + exp.eta * d)
+    F = np.max([np.abs(model.gravity(q)) for q in ref.sample_many(np.linspace(0.0, total, samples))[0]], axis=0)
+    return tuple(float(x) for x in F + exp.eta * _max_dkk(exp, samples))
+
+
+def _max_dkk(exp: JointTrack, samples: int = 64) -> np.ndarray:
+    """max of d̂_kk (links + J_m/r²) of the nominal model along the motion (q_from, q_to resolved)."""
+    ref, total, _ = motion(exp)
+    model = exp.robot.variant()
+    arm = np.array([a.armature for a in model.actuators])
+    return np.max([np.diag(model.mass_matrix(q)) + arm for q in ref.sample_many(np.linspace(0.0, total, samples))[0]],
+                  axis=0)
+
+
+def slotine_li_kd(exp: JointTrack) -> tuple[float, ...]:
+    """Slotine–Li's default K_D = Λ max d̂_kk along the motion: s then decays at about Λ."""
+    lam = np.array(per_joint("lambda", exp.lam, exp.robot.nq))
+    return tuple(float(x) for x in lam * _max_dkk(_posed(exp)))
+
+
+def scheduled_gains(exp: JointTrack, robot: Robot):
+    """The gain-scheduled PD's gains at the start pose (V/rad, V·s/rad): what J_eff(q_from) asks
+    for ω_n and ζ (schedule = 1), or the worst case's (schedule = 0)."""
+    law = GainScheduledPD(robot, exp.period, exp.wn, exp.zeta, schedule=bool(exp.schedule))
+    q0 = np.array(pose(robot, robot.home if exp.q_from is None else exp.q_from, "the start pose (--from)"))
+    return law.gains(q0)
+
+
+def _posed(exp: JointTrack) -> JointTrack:
+    """exp with its poses resolved (for a motion before resolve() has finished)."""
+    robot = exp.robot
+    q_from = pose(robot, robot.home if exp.q_from is None else exp.q_from, "the start pose (--from)")
+    q_to = None if exp.motion == "sine" else pose(robot, default_target(robot) if exp.q_to is None else exp.q_to,
+                                                  "the target pose (--to)")
+    n = robot.nq
+    return replace(exp, q_from=q_from, q_to=q_to, amplitude=per_joint("amplitude", exp.amplitude, n),
+                   frequency=per_joint("frequency", exp.frequency, n),
+                   amplitude2=per_joint("amplitude2", exp.amplitude2, n),
+                   frequency2=per_joint("frequency2", exp.frequency2, n))
 
 
 def design_loops(exp: JointTrack, robot: Robot) -> tuple[JointLoop, ...]:
@@ -167,10 +217,16 @@ def design_loops(exp: JointTrack, robot: Robot) -> tuple[JointLoop, ...]:
     n = robot.nq
     if exp.controller in OWN_GAINS:
         wn, zeta = (np.array(per_joint(name, getattr(exp, name), n)) for name in ("wn", "zeta"))
-        fl = exp.controller == "feedback-linearization"
-        return tuple(JointLoop(Kp=float(wn[k]**2) if fl else 0.0, Kd=float(2 * zeta[k] * wn[k]) if fl else 0.0,
-                               Ki=0.0, J_eff=float(robot.j_eff_range(k).worst), B_eff=float(a.B_eff), r=float(a.r))
-                     for k, a in enumerate(robot.actuators))
+        if exp.controller in ("feedback-linearization", "adaptive-rls"):
+            Kp, Kd = wn**2, 2 * zeta * wn
+        elif exp.controller == "adaptive-slotine-li":
+            Kp, Kd = np.zeros(n), np.array(slotine_li_kd(exp) if exp.Kd is None else per_joint("Kd", exp.Kd, n))
+        elif exp.controller == "gain-scheduled":
+            Kp, Kd = scheduled_gains(exp, robot)
+        else:
+            Kp, Kd = np.zeros(n), np.zeros(n)
+        return tuple(JointLoop(Kp=float(Kp[k]), Kd=float(Kd[k]), Ki=0.0, J_eff=float(robot.j_eff_range(k).worst),
+                               B_eff=float(a.B_eff), r=float(a.r)) for k, a in enumerate(robot.actuators))
     given = {g: (None if getattr(exp, g) is None else per_joint(g, getattr(exp, g), n)) for g in ("Kp", "Kd", "Ki")}
     pid = exp.controller == "pid"
     loops = []

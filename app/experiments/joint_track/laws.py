@@ -15,6 +15,11 @@ The Kd q̇* term turns the tachometer's −Kd q̇ into Kd (q̇* − q̇), as xi1
 
 pd-gravity (torque mode, course I.4.1): τ = Kp(q* − q) − Kd q̇ + ĝ(q), gravity at the measured q.
 feedback-linearization and sliding-mode (torque mode, I.4.2–I.4.3): app.control.multivariable.
+adaptive-slotine-li, adaptive-rls (torque mode) and gain-scheduled (voltage mode), I.4.4:
+app.control.adaptive. Slotine–Li's Γ = γ M⁻¹, M the excitation (mean Y_bᵀ K_D⁻¹ Y_b) of the
+designer's test motion — two sines per joint about the start pose, 0.3 rad at 0.3 + 0.2k Hz and
+0.2 rad at 0.9 + 0.4k Hz (joint k = 0, 1, …) — so every direction of the estimate's error
+decays at about γ on a motion as rich as that one, and Γ does not depend on the motion run.
 """
 from __future__ import annotations
 
@@ -23,7 +28,9 @@ import numpy as np
 from app.control import (PID, ComputedTorque, Feedforward, GravityOnly, LookupTable, NewtonEuler, PDTacho,
                          SampleController)
 from app.control.computed_torque import resolve_j_eff
+from app.control.adaptive import GainScheduledPD, RLSComputedTorque, SlotineLi, excitation
 from app.control.multivariable import FeedbackLinearization, SlidingMode
+from app.references import SumOfSines
 from app.physics.law import ControlSample
 
 
@@ -103,6 +110,8 @@ def make_law(exp, loops, model, reference, t_end: float):
         return FeedbackLinearization(exp.period, model, exp.wn, exp.zeta)
     if exp.controller == "sliding-mode":
         return SlidingMode(exp.period, model, exp.lam, exp.K, exp.phi)
+    if exp.controller in ("adaptive-slotine-li", "adaptive-rls", "gain-scheduled"):
+        return adaptive_law(exp, loops, model)
     Kp = np.array([lp.Kp for lp in loops])
     Kd = np.array([lp.Kd for lp in loops])
     if exp.controller == "pid":
@@ -117,3 +126,23 @@ def make_law(exp, loops, model, reference, t_end: float):
         return LinkFeedforward(fb, model, xi2, exp.ff_j_scale)
     j_eff = exp.ff_j_scale * resolve_j_eff(model, "mean")
     return Feedforward(fb, model, j_eff) if xi2 is None else ComputedTorque(fb, model, xi2, j_eff)
+
+
+def test_motion(exp, n: int) -> SumOfSines:
+    """The designer's exciting motion about the start pose (module docstring)."""
+    k = np.arange(n)
+    return SumOfSines(np.array(exp.q_from), [(0.3, 0.3 + 0.2 * k), (0.2, 0.9 + 0.4 * k)])
+
+
+def adaptive_law(exp, loops, model):
+    if exp.controller == "gain-scheduled":
+        return GainScheduledPD(model, exp.period, exp.wn, exp.zeta, schedule=bool(exp.schedule))
+    if exp.controller == "adaptive-rls":
+        return RLSComputedTorque(model, exp.period, Kp=[lp.Kp for lp in loops], Kd=[lp.Kd for lp in loops],
+                                 forgetting=exp.forgetting, P0=1.0, history_every=10)
+    KD = np.array([lp.Kd for lp in loops])
+    law = SlotineLi(model, exp.period, Lambda=exp.lam, KD=KD, Gamma=0.0, history_every=10)
+    M = excitation(model, test_motion(exp, model.nq), 10.0, KD=KD, base=law.base)
+    M = M + 1e-9 * np.trace(M) / len(M) * np.eye(len(M))
+    law.Gamma = exp.gamma * np.linalg.inv(M)
+    return law

@@ -18,6 +18,7 @@ from app.control.computed_torque import resolve_j_eff
 from app.experiments.joint_track.design import JointLoop, resolve
 from app.experiments.joint_track.parts import table_errors
 from app.experiments.joint_track.simulate import run_job
+from app.experiments.joint_track.whole_arm import QUANTITIES as WHOLE_ARM_QUANTITIES
 from app.experiments.joint_track.spec import PARAMS, PER_JOINT, JointTrack
 from app.params import ParamError
 from app.physics.robot import load_robot
@@ -155,3 +156,4 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in PER_JOINT_QUANTITIES + (
     Quantity("us_per_step", "controller cost per control step", "µs", "sim",
              lambda a, s: None if s is None else float(s.us_per_step)),
 )}
+QUANTITIES.update({q.name: q for q in WHOLE_ARM_QUANTITIES})    # course I.4.1: the rest point, V

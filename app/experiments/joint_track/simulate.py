@@ -7,10 +7,10 @@ import numpy as np
 
 from app.control import TimedLaw
 from app.experiments.joint_track.chattering import control_metrics, error_envelope, sliding_metrics
-from app.experiments.joint_track.design import OWN_GAINS, motion, resolve
+from app.experiments.joint_track.design import motion, resolve
 from app.experiments.joint_track.lyapunov import hold_metrics, holds_lyapunov
 from app.experiments.joint_track.laws import make_law
-from app.experiments.joint_track.spec import JointTrack
+from app.experiments.joint_track.spec import ADAPTIVE, JointTrack
 from app.physics.law import ControlSample
 from app.physics.simulator import SimResult, Simulator
 
@@ -66,7 +66,9 @@ def rest_state(exp: JointTrack, loops, plant, model, law=None):
     if exp.controller == "pid" and all(lp.Ki > 0 for lp in loops):
         g = plant.gravity(q0)
         return q0, to_i * g, hold * g
-    if exp.controller in OWN_GAINS:
+    if exp.controller in ADAPTIVE:          # a law that learns: it starts from q_from as it is
+        return None
+    if exp.controller in ("feedback-linearization", "sliding-mode"):
         q = rest_of_law(law, plant, q0) if law is not None else None
         return None if q is None else (q, to_i * plant.gravity(q), None)
     Kp = np.array([lp.Kp for lp in loops])
@@ -84,13 +86,16 @@ def rest_state(exp: JointTrack, loops, plant, model, law=None):
     return None
 
 
-def simulate(exp: JointTrack, loops, follow=None) -> tuple[SimResult, float]:
+def simulate(exp: JointTrack, loops, follow=None, laws: list | None = None) -> tuple[SimResult, float]:
     """Run the arm (t = 0 at the start of the motion): (result, controller µs per step).
     follow: (reference, seconds simulated, end of the motion) instead of exp's own motion (a
-    joint reference made elsewhere, e.g. task-track's q*(t) from a Cartesian path)."""
+    joint reference made elsewhere, e.g. task-track's q*(t) from a Cartesian path). laws: a list
+    the law is appended to (to read an adaptive law's estimates after the run)."""
     plant, model = robots(exp)
     ref, total, t_end = motion(exp) if follow is None else follow
     law = make_law(exp, loops, model, ref, t_end)
+    if laws is not None:
+        laws.append(law)
     rest = rest_state(exp, loops, plant, model, law)
     q0, i0 = (np.array(exp.q_from), None) if rest is None else rest[:2]
     if rest is not None and rest[2] is not None:
@@ -119,13 +124,26 @@ def metrics(exp: JointTrack, res: SimResult) -> dict:
     return out
 
 
+def estimates(law, plant, rows: int = 200) -> dict:
+    """An adaptive law's base parameters: names, the simulated arm's true values, the initial
+    and final estimates, and the history (at most `rows` samples) for a chart."""
+    t, A = law.history
+    every = max(1, len(t) // rows)
+    return {"names": list(law.names), "true": law.true_parameters(plant).tolist(), "initial": law.a0.tolist(),
+            "final": (A[-1] if len(A) else law.a0).tolist(),
+            "history": {"t": t[::every].tolist(), "values": A[::every].tolist()}}
+
+
 def run_job(exp: JointTrack, extra=None) -> tuple[SimResult, dict, float]:
     """One simulation: (result, metrics, controller µs per step). extra: the loops of an already
     resolved request (None: resolve here). A plain function of picklable arguments."""
     if extra is None:
         exp, extra = resolve(exp)
-    res, us = simulate(exp, tuple(extra))
+    laws: list = []
+    res, us = simulate(exp, tuple(extra), laws=laws)
     m = metrics(exp, res)
+    if exp.controller in ADAPTIVE:
+        m["estimates"] = estimates(laws[0], robots(exp)[0])
     m.update(control_metrics(res, exp), error_envelope=error_envelope(res))
     if holds_lyapunov(exp, res):
         m.update(hold_metrics(exp, res, robots(exp)[0], tuple(extra)))

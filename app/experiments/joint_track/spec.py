@@ -1,7 +1,8 @@
 """joint-track, the experiment of chapters I.3–I.4: the whole arm follows a joint-space motion (a
 quintic from one pose to another in T_move, or a sinusoid per joint), under independent joint
 controllers (I.3) or a multivariable law on the whole arm (I.4: pd-gravity,
-feedback-linearization, sliding-mode; torque mode only), in voltage mode (DC motors through the gears; gains motor side in V/rad, V·s/rad,
+feedback-linearization, sliding-mode, adaptive-slotine-li, adaptive-rls in torque mode only;
+gain-scheduled in voltage mode only), in voltage mode (DC motors through the gears; gains motor side in V/rad, V·s/rad,
 V/(rad·s)) or torque mode (ideal joint torques; gains at the link in N·m/rad, N·m·s/rad,
 N·m/(rad·s)).
 
@@ -19,12 +20,16 @@ from app.params import ParamSpec
 from app.physics.robot import Robot, load_robot
 
 CONTROLLERS = ("pd", "pid", "feedforward", "computed-torque", "pd-gravity", "feedback-linearization",
-               "sliding-mode")
-TORQUE_ONLY = ("pd-gravity", "feedback-linearization", "sliding-mode")   # laws at the link, in N·m
+               "sliding-mode", "adaptive-slotine-li", "adaptive-rls", "gain-scheduled")
+TORQUE_ONLY = ("pd-gravity", "feedback-linearization", "sliding-mode", "adaptive-slotine-li",
+               "adaptive-rls")                 # laws at the link, in N·m
+VOLTAGE_ONLY = ("gain-scheduled",)             # a PD per motor, in volts
+ADAPTIVE = ("adaptive-slotine-li", "adaptive-rls")
 
 MOTIONS = ("quintic", "sine")
 MODES = ("voltage", "torque")
-PER_JOINT = ("Kp", "Kd", "Ki", "amplitude", "frequency", "wn", "zeta", "lambda", "K", "phi")   # one value, or one per joint
+PER_JOINT = ("Kp", "Kd", "Ki", "amplitude", "frequency", "amplitude2", "frequency2", "wn", "zeta", "lambda", "K",
+             "phi")   # one value, or one per joint
 
 PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("Kp", 0.0, 1e5, "V/rad | N·m/rad", "proportional gain (voltage: motor side; torque: link)"),
@@ -33,6 +38,8 @@ PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("T_move", 0.05, 20.0, "s", "duration of the quintic move"),
     ParamSpec("amplitude", -3.0, 3.0, "rad", "sine amplitude at the link, motion=sine"),
     ParamSpec("frequency", 0.01, 20.0, "Hz", "sine frequency, motion=sine"),
+    ParamSpec("amplitude2", -3.0, 3.0, "rad", "a second sine added, its amplitude (0 = none), motion=sine"),
+    ParamSpec("frequency2", 0.01, 20.0, "Hz", "the second sine's frequency, motion=sine"),
     ParamSpec("payload", 0.0, 50.0, "kg", "unmodelled point mass at the end effector (simulated robot only)"),
     ParamSpec("mass_scale", 0.1, 10.0, "", "scale on the simulated robot's link masses and inertias"),
     ParamSpec("lut", 0.0, 100000.0, "", "computed torque: xi2 from a table of this many points (0 = online)"),
@@ -49,6 +56,9 @@ PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("eta", 0.0, 1e4, "rad/s²", "sliding mode: the reaching rate η of ½ d(s²)/dt ≤ −η|s| "
                                          "(sets the switching gain needed, a readout)"),
     ParamSpec("phi", 0.0, 100.0, "rad/s", "sliding mode: the boundary layer |s| ≤ φ of sat(s/φ) (0 = sign(s))"),
+    ParamSpec("gamma", 0.0, 100.0, "1/s", "adaptive-slotine-li: the adaptation rate γ, Γ = γ M⁻¹ (0 = no adaptation)"),
+    ParamSpec("forgetting", 0.9, 1.0, "", "adaptive-rls: the forgetting factor (1 = none)"),
+    ParamSpec("schedule", 0.0, 1.0, "", "gain-scheduled: 1 = gains follow J_eff(q), 0 = fixed at the worst case"),
 )}
 FIELD = {"lambda": "lam"}    # a parameter whose dataclass field has another name (lambda is Python's)
 
@@ -70,6 +80,8 @@ class JointTrack:
     T_move: float = 1.0
     amplitude: float | Floats = 0.2
     frequency: float | Floats = 0.5
+    amplitude2: float | Floats = 0.0
+    frequency2: float | Floats = 1.3
     payload: float = 0.0
     mass_scale: float = 1.0
     lut: int = 0
@@ -84,6 +96,9 @@ class JointTrack:
     K: float | Floats | None = None    # None: sized by the reaching condition (design.switching_gain)
     eta: float = 10.0
     phi: float | Floats = 0.1
+    gamma: float = 1.0                 # adaptive-slotine-li
+    forgetting: float = 1.0            # adaptive-rls
+    schedule: float = 1.0              # gain-scheduled
 
 
 def fields(values: dict) -> dict:

@@ -21,7 +21,7 @@ from app.ui.views.base import PlotView, View, ViewContext
 
 COMPARED = ("pd", "feedforward", "computed-torque")
 STYLE = {"pd": ("PD alone", ORANGE), "pid": ("PID alone", GREY), "feedforward": ("PD + ξ₁", ft.PURPLE),
-         "computed-torque": ("PD + ξ₁ + ξ₂", BLUE)}
+         "computed-torque": ("PD + ξ₁ + ξ₂", BLUE), "pd-gravity": ("PD + ĝ(q)", ft.GREEN)}
 
 
 def run_name(exp) -> str:
