@@ -19,7 +19,7 @@ from app.experiments.joint_track.design import JointLoop, resolve
 from app.experiments.joint_track.parts import table_errors
 from app.experiments.joint_track.simulate import run_job
 from app.experiments.joint_track.whole_arm import QUANTITIES as WHOLE_ARM_QUANTITIES
-from app.experiments.joint_track.spec import PARAMS, PER_JOINT, JointTrack
+from app.experiments.joint_track.spec import FIELD, PARAMS, PER_JOINT, JointTrack, fields
 from app.params import ParamError
 from app.physics.robot import load_robot
 from app.physics.simulator import SimResult
@@ -98,7 +98,7 @@ def from_lesson(lesson, values: dict[str, float]) -> JointTrack:
         kw.setdefault("duration", sc.duration)
     if "lut" in kw:
         kw["lut"] = int(kw["lut"])
-    return JointTrack(robot=load_robot(lesson.robot), **kw)
+    return JointTrack(robot=load_robot(lesson.robot), **fields(kw))
 
 
 def sc_pose(value):
@@ -110,8 +110,9 @@ def values_of(a: Analysis) -> dict[str, float]:
     """The slider-nameable values the analysis ran with (per-joint values: joint 1's)."""
     out = {}
     for name in PARAMS:
-        v = getattr(a.exp, name)
-        out[name] = float(v[0] if name in PER_JOINT else v)
+        v = getattr(a.exp, FIELD.get(name, name))
+        if v is not None:
+            out[name] = float(v[0] if name in PER_JOINT else v)
     out.update(controller=a.exp.controller, mode=a.exp.mode, motion=a.exp.motion)
     return out
 
