@@ -7,11 +7,24 @@ import math
 
 import numpy as np
 
-from app.figures.common import BLUE, GREEN, GREY, ORANGE, PURPLE, RED, _axis, _note, _spec, _thin, fmt
+from app.figures.common import _SUPERSCRIPT, BLUE, ROUNDING_ZERO, GREEN, GREY, ORANGE, PURPLE, RED, _axis, _note, _spec, _thin, fmt
 
 JOINT_COLORS = (BLUE, ORANGE, GREEN, PURPLE, RED, GREY)
 V_FLOOR = 1e-9          # V − V_rest below this share of its value at the hold's start is drawn at the floor
 EPS_FLOOR_MRAD = 1e-3   # a rest error below 1 µrad is drawn at this floor of the log axis
+
+
+def rise_text(rise: float, start: float) -> str:
+    """V's largest rise in J as a number even at round-off (fmt would show 0 there), and said to
+    be round-off when it is below 10⁻⁹ of V."""
+    if rise <= 0:
+        return "0 J"
+    if rise >= ROUNDING_ZERO:
+        text = fmt(rise, unit="J")
+    else:
+        mant, exp = f"{rise:.1e}".split("e")
+        text = f"{mant}×10{str(int(exp)).translate(_SUPERSCRIPT)} J"
+    return text + (" (round-off)" if rise < 1e-9 * max(abs(start), 1.0) else "")
 
 
 def lyapunov_spec(t: np.ndarray, excess: np.ndarray, kinetic: np.ndarray, rise: float, start: float,
@@ -31,8 +44,7 @@ def lyapunov_spec(t: np.ndarray, excess: np.ndarray, kinetic: np.ndarray, rise: 
          "line": {"color": GREY, "width": 1.5, "dash": "dash"}},
         {"type": "scatter", "x": tv, "y": yv, "mode": "lines", "name": what, "line": {"color": BLUE, "width": 3}},
     ]
-    note = (f"largest rise of V over the hold: {fmt(rise)} J"
-            + (" (round-off)" if 0 < rise < 1e-9 * max(abs(start), 1.0) else ""))
+    note = f"largest rise of V over the hold: {rise_text(rise, start)}"
     layout = {"title": f"Lyapunov function while q* holds: {what} (log)",
               "xaxis": _axis("t [s]", range=[float(t[0]), float(t[-1])]),
               "yaxis": _axis(f"{what} [J] (log)", type="log", exponentformat="power"),
@@ -42,10 +54,10 @@ def lyapunov_spec(t: np.ndarray, excess: np.ndarray, kinetic: np.ndarray, rise: 
 
 
 def rest_error_spec(kp: np.ndarray, pd: np.ndarray, pd_gravity: np.ndarray | None, joints: tuple[int, ...],
-                    kp_now: float, simulated: np.ndarray | None, controller: str) -> dict:
+                    kp_now: float, simulated: np.ndarray | None) -> dict:
     """|ε_k| [mrad] of the rest point against K_p (log–log), one colour per shown joint: PD alone
     (solid) and, when ĝ ≠ g, PD + ĝ (dashed); the simulated |q* − q| at the end of the page's run
-    (`controller`) marked at K_p = kp_now. pd, pd_gravity: (len(kp), nq) in rad, NaN where no rest
+    marked at K_p = kp_now. pd, pd_gravity: (len(kp), nq) in rad, NaN where no rest
     point is found; simulated: (nq,) rad or None."""
     data, notes = [], []
     for k in joints:
@@ -56,17 +68,16 @@ def rest_error_spec(kp: np.ndarray, pd: np.ndarray, pd_gravity: np.ndarray | Non
             y = 1000 * np.abs(eps[:, k - 1])
             ok = np.isfinite(y) & (y > 0)
             data.append({"type": "scatter", "x": kp[ok], "y": np.maximum(y[ok], EPS_FLOOR_MRAD), "mode": "lines",
-                         "name": f"joint {k}, {law}", "line": {"color": c, "width": 2.5 if dash == "solid" else 2,
+                         "name": f"joint {k} · {law}", "line": {"color": c, "width": 2.5 if dash == "solid" else 2,
                                                                "dash": dash}})
     if pd_gravity is None:
         notes.append(_note("PD + ĝ with ĝ = g: the rest point is q* (ε = 0)", color=GREEN))
     if simulated is not None:
-        law = "PD + ĝ" if controller == "pd-gravity" else "PD alone"
         for k in joints:
             e = 1000 * abs(float(simulated[k - 1]))
             c = JOINT_COLORS[(k - 1) % len(JOINT_COLORS)]
             data.append({"type": "scatter", "x": [kp_now], "y": [max(e, EPS_FLOOR_MRAD)], "mode": "markers",
-                         "name": f"joint {k}, simulated ({law}): {fmt(e)} mrad",
+                         "name": f"joint {k} · simulated: {fmt(e)} mrad",
                          "marker": {"symbol": "diamond", "size": 12, "color": c, "line": {"color": "white", "width": 1}}})
         if any(1000 * abs(float(simulated[k - 1])) < EPS_FLOOR_MRAD for k in joints):
             notes.append(_note(f"simulated |e| below {fmt(EPS_FLOOR_MRAD)} mrad: drawn at that floor",

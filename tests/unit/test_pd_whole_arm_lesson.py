@@ -209,17 +209,22 @@ def test_the_rest_error_figure_marks_the_simulated_end_on_the_curve():
     within 1e-5 mrad (1e-8 rad) of the hand fixed point at 200."""
     a, s, _ = run(controller="pd-gravity", payload=1.0)
     sw = rest_error_sweep(a.exp, (50.0, 2000.0))
-    spec = fw.rest_error_spec(sw.kp, sw.pd, sw.pd_gravity, (1, 2), 200.0, np.array(s.metrics["final_error"]),
-                              "pd-gravity")
+    spec = fw.rest_error_spec(sw.kp, sw.pd, sw.pd_gravity, (1, 2), 200.0, np.array(s.metrics["final_error"]))
     assert_valid(spec)
     names = [t["name"] for t in spec["data"]]
-    assert {"joint 1, PD alone", "joint 1, PD + ĝ", "joint 2, PD alone", "joint 2, PD + ĝ"} <= set(names)
-    line = next(t for t in spec["data"] if t["name"] == "joint 1, PD + ĝ")
+    assert {"joint 1 · PD alone", "joint 1 · PD + ĝ", "joint 2 · PD alone", "joint 2 · PD + ĝ"} <= set(names)
+    line = next(t for t in spec["data"] if t["name"] == "joint 1 · PD + ĝ")
     assert np.allclose(line["y"], 1000 * np.abs(sw.pd_gravity[:, 0]))
     eps = hand_rest(np.zeros(2), 200.0, 1.0, compensated=True)
     marks = [t for t in spec["data"] if t["mode"] == "markers"]
     assert [m["x"][0] for m in marks] == [200.0, 200.0]
     assert np.allclose([m["y"][0] for m in marks], 1000 * np.abs(eps), atol=1e-5)
+
+
+def test_the_rise_is_written_even_at_round_off():
+    assert fw.rise_text(2.1316e-14, 33.5) == "2.1×10⁻¹⁴ J (round-off)"
+    assert fw.rise_text(0.0, 33.5) == "0 J"
+    assert fw.rise_text(0.25, 33.5) == "0.25 J"
 
 
 class _Gui:
@@ -251,7 +256,7 @@ def test_the_views_draw_the_lessons_run():
         v.show = lambda spec, name=cls.__name__: shown.__setitem__(name, spec)
         v.linear(a)
         v.simulated(a, s)
-    kp = next(t for t in shown["RestErrorView"]["data"] if t["name"] == "joint 1, PD alone")["x"]
+    kp = next(t for t in shown["RestErrorView"]["data"] if t["name"] == "joint 1 · PD alone")["x"]
     assert (kp[0], kp[-1]) == pytest.approx((50.0, 2000.0))
     v = next(t for t in shown["LyapunovView"]["data"] if t["name"] == "V − V_rest")
     assert v["x"][0] == pytest.approx(a.exp.T_move, abs=1e-9)

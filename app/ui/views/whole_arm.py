@@ -55,7 +55,7 @@ class RestErrorView(PlotView):
         if self._sweep is None or self._sweep[0] != (a.exp, self._range):
             self._sweep = ((a.exp, self._range), rest_error_sweep(a.exp, self._range or (0.1 * kp, 10 * kp)))
         sw = self._sweep[1]
-        return fw.rest_error_spec(sw.kp, sw.pd, sw.pd_gravity, self.joints, kp, simulated, a.exp.controller)
+        return fw.rest_error_spec(sw.kp, sw.pd, sw.pd_gravity, self.joints, kp, simulated)
 
     def linear(self, a: Analysis) -> None:
         if not has_rest_point(a.exp, "pd"):
@@ -114,7 +114,7 @@ class RestReadoutView(PanelView):
                      + " | ".join(f"{fmt(m['peak_torque'][c])} / {fmt(lim[c])}" for c in cols) + " |")
         if "V_increase" in m:
             lines.append(f"V over the hold: {fmt(m['V_hold_start'])} J at its start, {fmt(m['V_end'])} J at the end; "
-                         f"largest rise {fmt(m['V_increase'])} J.")
+                         f"largest rise {fw.rise_text(m['V_increase'], m['V_hold_start'])}.")
         return "\n\n".join(lines)
 
 
