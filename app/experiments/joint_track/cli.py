@@ -32,6 +32,7 @@ UNITS = {
 OWNERS = {"wn": ("feedback-linearization", "adaptive-rls", "gain-scheduled"),
           "zeta": ("feedback-linearization", "adaptive-rls", "gain-scheduled"),
           "lambda": ("sliding-mode", "adaptive-slotine-li"), "K": ("sliding-mode",), "eta": ("sliding-mode",),
+          "bound": ("sliding-mode",),
           "phi": ("sliding-mode",), "gamma": ("adaptive-slotine-li",), "forgetting": ("adaptive-rls",),
           "schedule": ("gain-scheduled",), "lut": ("computed-torque",), "gravity_only": ("computed-torque",)}
 
@@ -108,6 +109,8 @@ def run(args: argparse.Namespace) -> dict:
               "Kp": list(exp.Kp), "Kd": list(exp.Kd), "Ki": list(exp.Ki),
               "J_eff": [lp.J_eff for lp in loops], "B_eff": [lp.B_eff for lp in loops], "r": [lp.r for lp in loops],
               "duration": exp.duration, "simulated": exp.duration + (exp.T_move if exp.motion == "quintic" else 0.0)}
+    if any(exp.start_error):
+        params["start_error"] = list(exp.start_error)
     for name in ("T_move", "payload", "mass_scale", "lut", "gravity_only", "ff_j_scale", "period", "dt", "coulomb"):
         params[name] = getattr(exp, name)
     if exp.motion == "sine":
@@ -124,7 +127,8 @@ def run(args: argparse.Namespace) -> dict:
     if exp.motion == "sine" and any(exp.amplitude2):
         params.update(amplitude2=list(exp.amplitude2), frequency2=list(exp.frequency2))
     if exp.controller == "sliding-mode":
-        params.update({"lambda": list(exp.lam), "K": list(exp.K), "phi": list(exp.phi), "eta": exp.eta})
+        params.update({"lambda": list(exp.lam), "K": list(exp.K), "phi": list(exp.phi), "eta": exp.eta,
+                       "bound": exp.bound})
         for name in ("Kp", "Kd", "Ki"):
             del params[name]
     out = {"params": params, "metrics": m, "cost": {"us_per_step": us}, "units": UNITS}

@@ -113,6 +113,7 @@ def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
     if exp.schedule not in (0, 1):
         raise ParamError(f"schedule = {exp.schedule:g}: allowed 0 (fixed worst-case gains) or 1 (scheduled)")
     PARAMS["eta"].check(float(exp.eta))
+    PARAMS["bound"].check(float(exp.bound))
     wn, zeta, lam, phi = (per_joint(name, getattr(exp, FIELD.get(name, name)), n)
                           for name in ("wn", "zeta", "lambda", "phi"))
     K = None if exp.K is None else per_joint("K", exp.K, n)
@@ -126,6 +127,8 @@ def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
     q_from = pose(robot, robot.home if exp.q_from is None else exp.q_from, "the start pose (--from)")
     amp, freq = per_joint("amplitude", exp.amplitude, n), per_joint("frequency", exp.frequency, n)
     amp2, freq2 = per_joint("amplitude2", exp.amplitude2, n), per_joint("frequency2", exp.frequency2, n)
+    start_error = per_joint("start_error", exp.start_error, n)
+    check_limits(robot, np.array(q_from) - start_error, "the start (--from − start_error)")
     if exp.motion == "quintic":
         q_to = pose(robot, default_target(robot) if exp.q_to is None else exp.q_to, "the target pose (--to)")
     else:
@@ -143,6 +146,7 @@ def resolve(exp: JointTrack) -> tuple[JointTrack, tuple[JointLoop, ...]]:
                 raise ParamError(f"{exp.controller} sets its gains by {OWN_GAINS[exp.controller]}: "
                                  f"{name} is not its parameter")
     exp = replace(exp, q_from=q_from, q_to=q_to, amplitude=amp, frequency=freq, amplitude2=amp2, frequency2=freq2,
+                  start_error=start_error,
                   lut=int(exp.lut),
                   wn=wn, zeta=zeta, lam=lam, K=K, phi=phi,
                   Kp=tuple(lp.Kp for lp in loops), Kd=tuple(lp.Kd for lp in loops),
@@ -165,23 +169,34 @@ def motion(exp: JointTrack):
     return Quintic(np.array(exp.q_from), np.array(exp.q_to), T=exp.T_move), exp.T_move + exp.duration, exp.T_move
 
 
-def switching_gain(exp: JointTrack, samples: int = 64) -> tuple[float, ...]:
-    """Sliding mode's default K: K_k = F_k + η max d̂_kk along the motion, with F_k = max |ĝ_k(q*)|,
+def switching_gain(exp: JointTrack) -> tuple[float, ...]:
+    """Sliding mode's default K: K_k = F_k + η max d̂_kk along the motion, F_k = bound·max |ĝ_k(q*)|:
     the switching gain of the reaching condition for a model whose gravity may be wrong by up to
-    100 % (the nominal model's D̂ with its rotors; a resolved request)."""
+    `bound` times itself (the nominal model's D̂ with its rotors; a resolved request)."""
+    g_max, d_max = switching_parts(exp)
+    return tuple(float(x) for x in exp.bound * g_max + exp.eta * d_max)
+
+
+def switching_parts(exp: JointTrack, samples: int = 64) -> tuple[np.ndarray, np.ndarray]:
+    """(max |ĝ_k(q*)|, max d̂_kk) along the motion of a resolved request, the nominal model."""
     ref, total, _ = motion(exp)
     model = exp.robot.variant()
-    F = np.max([np.abs(model.gravity(q)) for q in ref.sample_many(np.linspace(0.0, total, samples))[0]], axis=0)
-    return tuple(float(x) for x in F + exp.eta * _max_dkk(exp, samples))
+    g_max = np.max([np.abs(model.gravity(q)) for q in ref.sample_many(np.linspace(0.0, total, samples))[0]], axis=0)
+    return g_max, _max_dkk(exp, samples)
 
 
 def _max_dkk(exp: JointTrack, samples: int = 64) -> np.ndarray:
     """max of d̂_kk (links + J_m/r²) of the nominal model along the motion (q_from, q_to resolved)."""
+    return dkk_range(exp, samples)[1]
+
+
+def dkk_range(exp: JointTrack, samples: int = 64) -> tuple[np.ndarray, np.ndarray]:
+    """(min, max) of d̂_kk (links + J_m/r²) of the nominal model along the motion."""
     ref, total, _ = motion(exp)
     model = exp.robot.variant()
     arm = np.array([a.armature for a in model.actuators])
-    return np.max([np.diag(model.mass_matrix(q)) + arm for q in ref.sample_many(np.linspace(0.0, total, samples))[0]],
-                  axis=0)
+    d = np.array([np.diag(model.mass_matrix(q)) + arm for q in ref.sample_many(np.linspace(0.0, total, samples))[0]])
+    return d.min(axis=0), d.max(axis=0)
 
 
 def slotine_li_kd(exp: JointTrack) -> tuple[float, ...]:

@@ -18,7 +18,9 @@ from app.control.computed_torque import resolve_j_eff
 from app.experiments.joint_track.design import JointLoop, resolve
 from app.experiments.joint_track.parts import table_errors
 from app.experiments.joint_track.simulate import run_job
+from app.experiments.joint_track.robust_quantities import QUANTITIES as ROBUST_QUANTITIES
 from app.experiments.joint_track.whole_arm import QUANTITIES as WHOLE_ARM_QUANTITIES
+from app.experiments.joint_track.adaptive_quantities import QUANTITIES as ADAPTIVE_QUANTITIES
 from app.experiments.joint_track.spec import FIELD, PARAMS, PER_JOINT, JointTrack, fields
 from app.params import ParamError
 from app.physics.robot import load_robot
@@ -158,3 +160,5 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in PER_JOINT_QUANTITIES + (
              lambda a, s: None if s is None else float(s.us_per_step)),
 )}
 QUANTITIES.update({q.name: q for q in WHOLE_ARM_QUANTITIES})    # course I.4.1: the rest point, V
+QUANTITIES.update({q.name: q for q in ADAPTIVE_QUANTITIES})      # I.4.4: the estimates, the last second
+QUANTITIES.update({q.name: q for q in ROBUST_QUANTITIES})        # I.4.2–I.4.3: overshoot, layer, chattering

@@ -98,6 +98,7 @@ def simulate(exp: JointTrack, loops, follow=None, laws: list | None = None) -> t
         laws.append(law)
     rest = rest_state(exp, loops, plant, model, law)
     q0, i0 = (np.array(exp.q_from), None) if rest is None else rest[:2]
+    q0 = q0 - np.asarray(exp.start_error, float)       # e(0) = start_error (0: the arm at its rest)
     if rest is not None and rest[2] is not None:
         law.integral0 = rest[2]
     timed = TimedLaw(law)

@@ -29,7 +29,7 @@ ADAPTIVE = ("adaptive-slotine-li", "adaptive-rls")
 MOTIONS = ("quintic", "sine")
 MODES = ("voltage", "torque")
 PER_JOINT = ("Kp", "Kd", "Ki", "amplitude", "frequency", "amplitude2", "frequency2", "wn", "zeta", "lambda", "K",
-             "phi")   # one value, or one per joint
+             "phi", "start_error")   # one value, or one per joint
 
 PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("Kp", 0.0, 1e5, "V/rad | N·m/rad", "proportional gain (voltage: motor side; torque: link)"),
@@ -40,6 +40,7 @@ PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("frequency", 0.01, 20.0, "Hz", "sine frequency, motion=sine"),
     ParamSpec("amplitude2", -3.0, 3.0, "rad", "a second sine added, its amplitude (0 = none), motion=sine"),
     ParamSpec("frequency2", 0.01, 20.0, "Hz", "the second sine's frequency, motion=sine"),
+    ParamSpec("start_error", -1.0, 1.0, "rad", "the arm starts this far behind q*(0): e(0) = start_error"),
     ParamSpec("payload", 0.0, 50.0, "kg", "unmodelled point mass at the end effector (simulated robot only)"),
     ParamSpec("mass_scale", 0.1, 10.0, "", "scale on the simulated robot's link masses and inertias"),
     ParamSpec("lut", 0.0, 100000.0, "", "computed torque: xi2 from a table of this many points (0 = online)"),
@@ -55,6 +56,9 @@ PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("K", 0.0, 1e4, "N·m", "sliding mode: the switching gain"),
     ParamSpec("eta", 0.0, 1e4, "rad/s²", "sliding mode: the reaching rate η of ½ d(s²)/dt ≤ −η|s| "
                                          "(sets the switching gain needed, a readout)"),
+    ParamSpec("bound", 0.0, 10.0, "", "sliding mode: the model error K is sized for, as a fraction of the model's "
+                                      "largest gravity torque on each joint (K_k = bound·max|ĝ_k| + η max d̂_kk, "
+                                      "when K is not set)"),
     ParamSpec("phi", 0.0, 100.0, "rad/s", "sliding mode: the boundary layer |s| ≤ φ of sat(s/φ) (0 = sign(s))"),
     ParamSpec("gamma", 0.0, 100.0, "1/s", "adaptive-slotine-li: the adaptation rate γ, Γ = γ M⁻¹ (0 = no adaptation)"),
     ParamSpec("forgetting", 0.9, 1.0, "", "adaptive-rls: the forgetting factor (1 = none)"),
@@ -82,6 +86,7 @@ class JointTrack:
     frequency: float | Floats = 0.5
     amplitude2: float | Floats = 0.0
     frequency2: float | Floats = 1.3
+    start_error: float | Floats = 0.0
     payload: float = 0.0
     mass_scale: float = 1.0
     lut: int = 0
@@ -95,6 +100,7 @@ class JointTrack:
     lam: float | Floats = 20.0         # sliding mode (`lambda` on the command line and in lessons)
     K: float | Floats | None = None    # None: sized by the reaching condition (design.switching_gain)
     eta: float = 10.0
+    bound: float = 1.0
     phi: float | Floats = 0.1
     gamma: float = 1.0                 # adaptive-slotine-li
     forgetting: float = 1.0            # adaptive-rls

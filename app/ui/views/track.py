@@ -12,6 +12,7 @@ from typing import Callable
 import numpy as np
 
 from app.experiments.joint_track import Analysis, Simulation
+from app.experiments.joint_track.design import OWN_GAINS
 from app.experiments.joint_track.parts import table_errors, xi2_parts
 from app.experiments.joint_track.simulate import motion
 from app.figures import tracking as ft
@@ -21,7 +22,10 @@ from app.ui.views.base import PlotView, View, ViewContext
 
 COMPARED = ("pd", "feedforward", "computed-torque")
 STYLE = {"pd": ("PD alone", ORANGE), "pid": ("PID alone", GREY), "feedforward": ("PD + ξ₁", ft.PURPLE),
-         "computed-torque": ("PD + ξ₁ + ξ₂", BLUE), "pd-gravity": ("PD + ĝ(q)", ft.GREEN)}
+         "computed-torque": ("PD + ξ₁ + ξ₂", BLUE), "pd-gravity": ("PD + ĝ(q)", ft.GREEN),
+         "feedback-linearization": ("feedback linearization", BLUE), "sliding-mode": ("sliding mode", ft.GREEN),
+         "adaptive-slotine-li": ("Slotine–Li adaptive", BLUE), "adaptive-rls": ("RLS + computed torque", ft.PURPLE),
+         "gain-scheduled": ("gain-scheduled PD", BLUE)}
 
 
 def run_name(exp) -> str:
@@ -48,7 +52,14 @@ class _Comparison:
         self.joints = ctx.lesson.scenario.shown_joints
 
     def variants(self, a: Analysis) -> list:
-        return [variants.variant(a, controller=c) for c in self.controllers if c != a.exp.controller]
+        """The other controllers at the page's values; a law that sets its own gains (OWN_GAINS)
+        neither lends its K_p, K_d to a PD nor takes a PD's: those are designed again."""
+        out = []
+        for c in self.controllers:
+            if c != a.exp.controller:
+                own = c in OWN_GAINS or a.exp.controller in OWN_GAINS
+                out.append(variants.variant(a, controller=c, **(dict(Kp=None, Kd=None, Ki=None) if own else {})))
+        return out
 
     def runs(self, a: Analysis, s: Simulation) -> list[tuple[object, Simulation, bool]]:
         """(request, simulation, is the page's own run), the page's own last (drawn on top)."""
