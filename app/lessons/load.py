@@ -85,6 +85,10 @@ def _scenario(doc: _Doc, raw: Any, robot_name: str) -> Scenario:
             pairs.append((name, value))
             continue
         _param(doc, name, path)
+        if isinstance(value, list) and value:    # one value per joint (joint-track's per-joint parameters)
+            pairs.append((name, tuple(_in_spec(doc, name, _number(doc, v, f"{path}[{i}]"), path)
+                                      for i, v in enumerate(value))))
+            continue
         pairs.append((name, _in_spec(doc, name, _number(doc, value, path), path)))
     reference = s.get("reference", doc.etype.references[0])
     if reference not in doc.etype.references:

@@ -53,7 +53,25 @@ def last_second_error(metrics: dict | None) -> float | None:
     return float(np.max(env[-1]))
 
 
+def torque_limits(robot) -> np.ndarray:
+    """Each drive's largest link torque in torque mode, K_m v_max / (R r), N·m."""
+    return np.array([a.Km * a.v_max / (a.R * a.r) for a in robot.actuators])
+
+
+def peak_torque_share(robot, metrics: dict | None) -> float | None:
+    """max over the joints of peak |τ_k| / its drive's limit (1: the drive saturated)."""
+    if metrics is None or metrics.get("peak_torque") is None:
+        return None
+    if metrics.get("saturated"):
+        return 1.0
+    return float(np.max(np.asarray(metrics["peak_torque"], float) / torque_limits(robot)))
+
+
 QUANTITIES = (
+    Quantity("peak_torque_share", "largest share of its drive's limit that any joint's torque reaches "
+             "(1 = saturated)", "", "sim",
+             lambda a, s: None if s is None or a.exp.mode != "torque" else peak_torque_share(a.exp.robot, s.metrics),
+             undefined="— (torque mode only)"),
     Quantity("estimate_error", "‖â − β‖ / ‖â₀ − β‖ at the end of the run (base parameters)", "", "sim",
              _estimate_error, undefined=NO_ERROR),
     Quantity("last_second_error", "largest |q* − q| of any joint over the run's last second", "rad", "sim",
