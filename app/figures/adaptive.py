@@ -52,7 +52,7 @@ def estimates_spec(t, values, true, initial, names, law: str) -> dict:
     rel = relative_history(values, true, initial) if np.linalg.norm(initial - true) > 0 else None
     if rel is not None:
         data.append({"type": "scatter", "x": t, "y": np.maximum(rel, ERROR_FLOOR), "mode": "lines",
-                     "name": "‖â − β‖ / ‖â₀ − β‖", "line": {"color": "#222", "width": 3}, "xaxis": "x", "yaxis": "y"})
+                     "name": "‖â − β‖/‖â₀ − β‖", "line": {"color": "#222", "width": 3}, "xaxis": "x", "yaxis": "y"})
     r, keep = ratios(values, true)
     lo, hi = RATIO_RANGE
     for j, i in enumerate(keep):
@@ -63,22 +63,36 @@ def estimates_spec(t, values, true, initial, names, law: str) -> dict:
     data.append({"type": "scatter", "x": [t[0], t[-1]], "y": [1.0, 1.0], "mode": "lines", "name": "the arm's β",
                  "line": {"color": GREY, "width": 1.5, "dash": "dot"}, "xaxis": "x2", "yaxis": "y2"})
     zero = [names[i] for i in range(len(true)) if i not in set(keep)]
+    said = []
     if zero:
-        notes.append(_note("not drawn (true value 0): " + ", ".join(zero), y=-0.16, color=GREY, x=0.0,
-                           xanchor="left"))
+        said.append("not drawn (true value 0): " + ", ".join(zero))
     if rel is None:
         notes.append(_note("â₀ = β: the model is exact, nothing to learn", color=GREY))
     elif np.any((r < lo) | (r > hi)):
-        notes.append(_note(f"â/β outside {fmt(lo)} … {fmt(hi)} runs along the edge", color=GREY, y=0.4))
+        said.append(f"â/β beyond {fmt(lo)} … {fmt(hi)} runs along the edge")
+    if said:
+        notes.append(_note("; ".join(said), y=-0.2, color=GREY, x=0.0, xanchor="left"))
     duration = float(t[-1]) if len(t) else 1.0
     layout = {"title": f"{law}: the estimate â against the arm's β",
               "xaxis": _axis("", anchor="y", range=[0, duration], showticklabels=False),
-              "yaxis": _axis("‖â − β‖/‖â₀ − β‖ (log)", type="log", domain=[0.62, 1.0], exponentformat="power"),
+              "yaxis": _axis("rel. error (log)", type="log", domain=[0.6, 1.0], exponentformat="power", dtick=1),
               "xaxis2": _axis("t [s]", anchor="y2", range=[0, duration], matches="x"),
-              "yaxis2": _axis("â / β", domain=[0.0, 0.54], range=[lo - 0.1, hi + 0.1]),
-              "annotations": notes, "margin": {"l": 74, "r": 16, "t": 100, "b": 72},
-              "legend": {"orientation": "h", "x": 0, "y": 1.0, "yanchor": "bottom", "font": {"size": 11}}}
+              "yaxis2": _axis("â / β", domain=[0.0, 0.52], range=[lo - 0.1, hi + 0.1], nticks=5),
+              "annotations": notes, "margin": {"l": 70, "r": 150, "t": 40, "b": 64},
+              "legend": {"orientation": "v", "x": 1.02, "xanchor": "left", "y": 1.0, "yanchor": "top",
+                         "font": {"size": 10}, "tracegroupgap": 2}}
     return _spec(data, layout)
+
+
+def log_ticks(lo: float, hi: float) -> list[float]:
+    """1, 2, 3, 5 × 10ᵏ about lo … hi (the decades alone when they are more than seven), each written
+    out in full on the axis (a log axis' own minor labels read "2" for 200)."""
+    k0, k1 = int(np.floor(np.log10(lo))), int(np.ceil(np.log10(hi)))
+    ticks = [m * 10.0**k for k in range(k0, k1 + 1) for m in (1, 2, 3, 5)]
+    inside = [v for v in ticks if lo / 1.5 <= v <= hi * 1.5]
+    if len(inside) > 7:                       # several decades: the decades alone
+        inside = [v for v in inside if np.isclose(10 ** round(np.log10(v)), v)]
+    return inside if len(inside) >= 2 else ticks
 
 
 @dataclass(frozen=True)
@@ -105,8 +119,10 @@ def envelope_spec(runs: list[EnvelopeRun], joints: tuple[int, ...]) -> dict:
         last = i == n - 1
         layout[f"xaxis{sx}"] = _axis("second of the run" if last else "", anchor=f"y{sx}", range=[0, seconds],
                                      dtick=1, showticklabels=last, **({} if i == 0 else {"matches": "x"}))
-        layout[f"yaxis{sx}"] = _axis(f"max |e{k}| [mrad] (log)", type="log",
-                                     domain=[max(0.0, 1.0 - (i + 1) * h - i * gap), min(1.0, 1.0 - i * (h + gap))], exponentformat="power")
+        ys = [np.maximum(1000 * np.asarray(r.envelope, float)[:, i], ENVELOPE_FLOOR_MRAD) for r in runs]
+        ticks = log_ticks(min(float(y.min()) for y in ys), max(float(y.max()) for y in ys)) if ys else []
+        layout[f"yaxis{sx}"] = _axis(f"|e{k}| [mrad]", type="log", tickvals=ticks, ticktext=[fmt(v) for v in ticks],
+                                     domain=[max(0.0, 1.0 - (i + 1) * h - i * gap), min(1.0, 1.0 - i * (h + gap))])
     for r in runs:
         env = np.asarray(r.envelope, float)
         x = np.arange(len(env)) + 0.5
@@ -118,7 +134,7 @@ def envelope_spec(runs: list[EnvelopeRun], joints: tuple[int, ...]) -> dict:
                          "marker": {"size": 7 if r.own else 5}, "xaxis": f"x{sx}", "yaxis": f"y{sx}"})
         if not r.stable:
             notes.append(_note(f"{r.name}: UNSTABLE", y=0.98 - 0.07 * len(notes)))
-    layout.update({"title": "Tracking error: its largest |q* − q| in each second", "annotations": notes,
+    layout.update({"title": "Tracking error: the largest |q* − q| of each second (log)", "annotations": notes,
                    "margin": {"l": 74, "r": 16, "t": 76, "b": 50}})
     return _spec(data, layout)
 

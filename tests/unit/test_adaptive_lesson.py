@@ -97,7 +97,7 @@ def test_no_payload_leaves_nothing_to_learn():
     a, s, _ = run(payload=0.0)
     assert TRACK.quantities["estimate_error"].get(a, s) is None
     spec = fa.estimates_spec(*_history(s), s.metrics["estimates"]["names"], "Slotine–Li")
-    assert any("nothing to learn" in n["text"] for n in spec["layout"]["annotations"])
+    assert any("nothing to learn" in n["text"].replace("<br>", " ") for n in spec["layout"]["annotations"])
 
 
 def test_persistency_of_excitation_and_rls():
@@ -140,7 +140,7 @@ def test_the_estimates_figure(initial):
     m2cy2 = next(d for d in ratios if d["name"] == "m2·cy2")
     assert np.allclose(m2cy2["y"], np.clip(values[:, 3] / 0.8, -1.1, 3.1), rtol=1e-12)
     assert m2cy2["y"][-1] == pytest.approx(1.0, abs=0.01)          # the estimate ends on the arm's value
-    assert any("m1·cz1, m2·cz2" in n["text"] for n in spec["layout"]["annotations"])
+    assert any("m1·cz1, m2·cz2" in n["text"].replace("<br>", " ") for n in spec["layout"]["annotations"])
 
 
 def test_the_envelope_figure_is_the_per_second_maximum(initial):
@@ -241,3 +241,10 @@ def test_exercise_3_payload_from_the_first_moment():
     assert run(controller="adaptive-rls", amplitude2=0.0, payload=p)[2][2].passed
     for wrong in (0.7, 0.8):
         assert not run(controller="adaptive-rls", amplitude2=0.0, payload=wrong)[2][2].passed
+
+
+def test_log_ticks_are_written_in_full():
+    """1-2-3-5 ticks about the data (a factor 1.5 beyond each end), decades alone past seven ticks."""
+    assert fa.log_ticks(150, 350) == pytest.approx([100, 200, 300, 500])
+    assert fa.log_ticks(3, 30) == pytest.approx([2, 3, 5, 10, 20, 30])
+    assert fa.log_ticks(0.1, 300) == pytest.approx([0.1, 1, 10, 100])
