@@ -113,3 +113,22 @@ def test_smc_text_sign_chatters_and_the_layer_gain_limit():
     a2, s2, _ = run("sliding-mode", phi=0.02)
     assert np.max(a2.exp.period * np.array(a2.exp.K) / (0.02 * dkk_range(a2.exp)[0])) > 1.8
     assert not s2.metrics["stable"] or max(s2.metrics["sign_changes"]) > 100
+
+
+def _readout(lesson_id: str, **changes) -> str:
+    """The page's readout text for a run (the view without a browser)."""
+    from app.ui.views.robust import RobustReadoutView
+    a, s, _ = run(lesson_id, **changes)
+    view = object.__new__(RobustReadoutView)
+    view.joints, view.controllers = LESSONS[lesson_id].scenario.shown_joints, ("sliding-mode",)
+    return view._promise(a, s.metrics)
+
+
+def test_readouts_say_what_the_laws_promise():
+    fl = _readout("feedback-linearization", zeta=0.5)
+    assert "K_p = ω_n² = 400 / 400 1/s²" in fl and "16.3 / 16.3 %" in fl     # exp(−0.5π/√0.75) = 16.3 %
+    sm = _readout("sliding-mode")
+    a, s, _ = run("sliding-mode")
+    g_max, d_max = switching_parts(a.exp)
+    assert f"max|ĝ_k| = {g_max[0]:.3g} / {g_max[1]:.3g} N·m" in sm
+    assert "φ/Λ = 5 / 5 mrad" in sm and "needs K ≥" in sm and "layer gain per sample" in sm
