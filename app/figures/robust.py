@@ -72,3 +72,22 @@ def torque_spec(runs, joints, duration: float) -> dict:
     return _spec(data, layout)
 
 
+
+
+def scheduled_loop_spec(t, J_eff, wn, zeta, joint: int, design: tuple[float, float], page: str) -> dict:
+    """Joint `joint`'s J_eff(q*(t)) and its reduced loop's ω_n and ζ along the motion, for the
+    scheduled and the fixed worst-case gains (the page's choice bold). wn, zeta: name → (len(t),)."""
+    data = [_line(t, 1e3 * J_eff, "J_eff(q*) = J_m + r² d_kk", 0, GREY, 2.2)]
+    for name, color in (("scheduled", BLUE), ("fixed", ORANGE)):
+        own = name == page
+        label = ("gains follow J_eff(q)" if name == "scheduled" else "fixed worst-case gains") + \
+            (" · this page" if own else "")
+        data.append(_line(t, wn[name], label, 1, color, 2.8 if own else 1.6, "solid" if own else "dash", legend=True))
+        data.append(_line(t, zeta[name], label, 2, color, 2.8 if own else 1.6, "solid" if own else "dash",
+                          legend=False))
+    layout = {"title": f"Joint {joint}'s loop along the motion (design ω_n = {design[0]:g} rad/s, ζ = {design[1]:g})",
+              **_stacked_axes(("J", "ω", "ζ"), "{k}", float(t[-1])), "margin": MARGIN}
+    layout["yaxis"]["title"]["text"] = "J [g·m²]"             # 1 g·m² = 10⁻³ kg·m²
+    layout["yaxis2"]["title"]["text"] = "ω_n [1/s]"
+    layout["yaxis3"]["title"]["text"] = "ζ"
+    return _spec(data, layout)

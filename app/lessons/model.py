@@ -17,7 +17,7 @@ VIEW_NAMES += ("block_diagram", "tracking_error", "xi2_parts", "table_error", "t
 VIEW_NAMES += ("task_arm", "path_error", "task_readout", "pose_arm", "sigma_q2", "pose_readout")
 VIEW_NAMES += ("lyapunov_hold", "rest_error_kp", "rest_readout")
 VIEW_NAMES += ("estimates", "error_envelope", "adaptive_readout")
-VIEW_NAMES += ("error_prediction", "sliding_surface", "joint_torque", "robust_readout")
+VIEW_NAMES += ("error_prediction", "sliding_surface", "joint_torque", "robust_readout", "scheduled_loop")
 
 # Buttons a lesson may offer (`actions:`, shown by the view "actions"), each with the sliders it
 # sets; app/ui/views/pd.py ACTION_RULES implements exactly these (a unit test checks).

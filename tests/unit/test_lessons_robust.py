@@ -132,3 +132,30 @@ def test_readouts_say_what_the_laws_promise():
     g_max, d_max = switching_parts(a.exp)
     assert f"max|ĝ_k| = {g_max[0]:.3g} / {g_max[1]:.3g} N·m" in sm
     assert "φ/Λ = 5 / 5 mrad" in sm and "needs K ≥" in sm and "layer gain per sample" in sm
+
+
+def test_gain_scheduling_exercises_from_the_square_root_law():
+    """Fixed worst-case gains: ω_n(q) = ω_n √(J_worst/J_eff(q)), ζ(q) = ζ √(J_worst/J_eff(q))."""
+    a, _, st = run("gain-scheduling", 0)
+    rob = a.exp.robot
+    ratio = math.sqrt(rob.j_eff_range(0).worst / rob.j_eff(0, np.array(a.exp.q_from)))
+    assert ratio == pytest.approx(1.47, abs=0.01) and not st[0].passed
+    wn = _step(110.0 / ratio, 0.5)
+    assert run("gain-scheduling", 0, wn=wn)[2][0].passed
+    assert not run("gain-scheduling", 0, wn=wn, schedule=1)[2][0].passed      # scheduled: ω_n = the design
+    for wrong in (70.0, 80.0):
+        assert not run("gain-scheduling", 0, wn=wrong)[2][0].passed
+    zeta = _step(1.2 / ratio, 0.005)
+    assert run("gain-scheduling", 1, zeta=zeta)[2][1].passed
+    for wrong in (0.9, 1.0):
+        assert not run("gain-scheduling", 1, zeta=wrong)[2][1].passed
+
+
+def test_gain_scheduling_holds_the_design_and_kd_stays_positive():
+    from app.experiments.joint_track.scheduling import loop_along
+    a, s, _ = run("gain-scheduling", wn=70.0, zeta=0.8)
+    L = loop_along(a.exp)
+    assert np.allclose(L.wn["scheduled"], 70.0) and np.allclose(L.zeta["scheduled"], 0.8)
+    assert np.all(np.array(a.exp.Kd) > 0)                       # at the slider's lowest ω_n and ζ
+    assert L.J_eff[:, 0].max() / L.J_eff[:, 0].min() == pytest.approx(2.16, abs=0.02)
+    assert not s.metrics["saturated"]

@@ -31,7 +31,8 @@ TYPE = ExperimentType(
     choice_labels={"controller": {"pd": "PD", "pid": "PID", "feedforward": "PD + feedforward",
                                   "computed-torque": "computed torque", "pd-gravity": "PD + gravity compensation",
                                   "feedback-linearization": "feedback linearization",
-                                  "sliding-mode": "sliding mode"}})
+                                  "sliding-mode": "sliding mode", "adaptive-slotine-li": "Slotine–Li adaptive",
+                                  "adaptive-rls": "RLS + computed torque", "gain-scheduled": "gain-scheduled PD"}})
 
 __all__ = ["TYPE", "JointLoop", "resolve", "LinkFeedforward", "make_law", "QUANTITIES", "Analysis", "Simulation",
            "analyse", "from_lesson", "simulation", "values_of", "metrics", "motion", "rest_state", "robots",

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from app.experiments.base import Quantity
+from app.experiments.joint_track.scheduling import loop_along
 
 NO_START = "— (no start error on this joint: e(0) = 0)"
 NO_LAYER = "— (sliding mode with φ > 0, a stable run that stays in its layer)"
@@ -70,3 +71,22 @@ QUANTITIES = tuple(q for k in range(6) for q in (
     Quantity("control_tv", "total variation of the command per second (the worst joint)", "N·m/s | V/s", "sim",
              _worst("control_tv")),
 )
+
+
+def _loop(what: str, k: int, pick):
+    """ω_n or ζ of joint k's reduced loop along q*(t) under the page's gain choice (gain-scheduled)."""
+    def get(a, s):
+        if a.exp.controller != "gain-scheduled" or k >= a.exp.robot.nq:
+            return None
+        L = loop_along(a.exp)
+        values = getattr(L, what)["scheduled" if a.exp.schedule else "fixed"][:, k]
+        return float(pick(values))
+    return get
+
+
+QUANTITIES += tuple(q for k in range(6) for q in (
+    Quantity(f"wn_start_j{k + 1}", f"ω_n of joint {k + 1}'s loop at the start of the motion", "rad/s", "linear",
+             _loop("wn", k, lambda v: v[0]), undefined="— (the gain-scheduled PD)"),
+    Quantity(f"zeta_max_j{k + 1}", f"largest ζ of joint {k + 1}'s loop along the motion", "", "linear",
+             _loop("zeta", k, np.max), undefined="— (the gain-scheduled PD)"),
+))

@@ -1,6 +1,6 @@
 """Views of the multivariable laws on the whole arm (joint-track, course I.4.2–I.4.3): the error
 against the linear dynamics feedback linearization promises, the sliding surface with its layer,
-the joint torques of the runs compared, and a readout of what each law promised and did. Named in
+the joint torques of the runs compared, a gain-scheduled joint's loop along the motion, and a readout of what each law promised and did. Named in
 app/ui/views/__init__.py (VIEWS, PLOTS)."""
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from app.analysis.error_dynamics import error_overshoot, second_order_error
 from app.experiments.joint_track import Analysis, Simulation
 from app.experiments.joint_track.chattering import surface
 from app.experiments.joint_track.design import dkk_range, motion, switching_parts
+from app.experiments.joint_track.scheduling import loop_along
 from app.figures import robust as fr
 from app.figures.common import fmt, message_spec
 from app.ui.views.base import PlotView, View, ViewContext
@@ -61,6 +62,28 @@ class SurfaceView(PlotView):
         cols = [k - 1 for k in self.joints]
         sv = surface(res, motion(exp)[0], np.asarray(exp.lam, float))
         self.show(fr.surface_spec(res.t, sv[:, cols], np.asarray(exp.phi)[cols], self.joints, float(res.t[-1])))
+
+
+class ScheduledLoopView(PlotView):
+    """The scenario's joint: J_eff along q*(t) and its loop's ω_n, ζ under both gain choices."""
+
+    title = "Loop along the motion"
+    time_axes = ("x", "x2", "x3")
+
+    def __init__(self, ctx: ViewContext):
+        self.joint = ctx.lesson.scenario.joint
+        super().__init__(ctx)
+
+    def linear(self, a: Analysis) -> None:
+        exp = a.exp
+        if exp.controller != "gain-scheduled":
+            self.show(message_spec("Joint loop along the motion", "choose the gain-scheduled PD to see its loop"))
+            return
+        L, c = loop_along(exp), self.joint - 1
+        page = "scheduled" if exp.schedule else "fixed"
+        self.show(fr.scheduled_loop_spec(L.t, L.J_eff[:, c], {k: v[:, c] for k, v in L.wn.items()},
+                                         {k: v[:, c] for k, v in L.zeta.items()}, self.joint,
+                                         (float(exp.wn[c]), float(exp.zeta[c])), page))
 
 
 class TorqueView(_Comparison, PlotView):
@@ -130,6 +153,19 @@ class RobustReadoutView(_Comparison, View):
                 if after and any(after[c] is not None for c in cols):
                     text += f"; largest |e| once inside the layer: {_per_joint(after, cols, 1000)} mrad"
             return text + "."
+        if exp.controller == "gain-scheduled":
+            L = loop_along(exp)
+            name = "scheduled" if exp.schedule else "fixed"
+            wn, zeta = L.wn[name], L.zeta[name]
+            how = ("K_p and K_d follow J_eff(q) at the measured q" if exp.schedule else
+                   "K_p and K_d fixed where J_eff is largest (the worst case over the joint ranges)")
+            return (f"Gain-scheduled PD, {how}: design ω_n = {_per_joint(np.asarray(exp.wn), cols)} rad/s, "
+                    f"ζ = {_per_joint(np.asarray(exp.zeta), cols)}. Along q*(t), J_eff runs "
+                    + "; ".join(f"joint {k}: {fmt(L.J_eff[:, c].min())} … {fmt(L.J_eff[:, c].max())} kg·m²"
+                                for k, c in zip(self.joints, cols))
+                    + ", and the loop's ω_n " + "; ".join(f"{fmt(wn[:, c].min())} … {fmt(wn[:, c].max())} rad/s"
+                                                          for c in cols)
+                    + ", ζ " + "; ".join(f"{fmt(zeta[:, c].min())} … {fmt(zeta[:, c].max())}" for c in cols) + ".")
         return ""
 
     def linear(self, a: Analysis) -> None:
@@ -137,8 +173,9 @@ class RobustReadoutView(_Comparison, View):
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         cols = self.columns()
-        head = (["run"] + [f"max \\|e{k}\\| [mrad]" for k in self.joints] + [f"turns/s τ{k}" for k in self.joints]
-                + [f"Σ\\|Δτ{k}\\|/s [N·m/s]" for k in self.joints])
+        u, unit = ("τ", "N·m/s") if a.exp.mode == "torque" else ("v", "V/s")
+        head = (["run"] + [f"max \\|e{k}\\| [mrad]" for k in self.joints] + [f"turns/s {u}{k}" for k in self.joints]
+                + [f"Σ\\|Δ{u}{k}\\|/s [{unit}]" for k in self.joints])
         lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for exp, sim, own in self.runs(a, s):
             m = sim.metrics
@@ -149,7 +186,7 @@ class RobustReadoutView(_Comparison, View):
                          + [fmt(m["control_tv"][c]) for c in cols])
             lines.append("| " + " | ".join([run_name(exp) + (" (this page)" if own else ""), *cells]) + " |")
         self._set("\n".join(lines) + "\n\n" + self._promise(a, s.metrics) +
-                  "\n\nturns/s: how often per second the torque turns back (its increments change sign).")
+                  f"\n\nturns/s: how often per second the command {u} turns back (its increments change sign).")
 
     def remove(self) -> None:
         self.folder.remove()
@@ -159,6 +196,7 @@ VIEWS: dict[str, Callable[[ViewContext], View]] = {
     "error_prediction": PredictionView,
     "sliding_surface": SurfaceView,
     "joint_torque": TorqueView,
+    "scheduled_loop": ScheduledLoopView,
     "robust_readout": RobustReadoutView,
 }
-PLOTS = ("error_prediction", "sliding_surface", "joint_torque")
+PLOTS = ("error_prediction", "sliding_surface", "joint_torque", "scheduled_loop")
