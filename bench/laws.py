@@ -12,14 +12,18 @@ Ratios, not absolute times, compare across runs: these machines are noisy.
 from __future__ import annotations
 
 import argparse
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
 from app.experiments.joint_track import load, make_law, motion, resolve, robots, simulate
 from app.physics.law import ControlSample
-from bench.sim import bare_loop
+
+sys.path.insert(0, str(Path(__file__).parent))
+from sim import bare_loop  # noqa: E402  (bench/sim.py's bare pinocchio loop, the baseline)
 
 CALLS = 2000
 LAWS = (("pd", "torque"), ("pd-gravity", "torque"), ("computed-torque", "torque"),
