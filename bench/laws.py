@@ -19,11 +19,11 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from app.experiments.joint_track import load, make_law, motion, resolve, robots, simulate
+from app.experiments.joint_track import load, make_law, motion, resolve, robots
 from app.physics.law import ControlSample
 
 sys.path.insert(0, str(Path(__file__).parent))
-from sim import bare_loop  # noqa: E402  (bench/sim.py's bare pinocchio loop, the baseline)
+from sim import bare_loop, joint_track  # noqa: E402  (bench/sim.py: the bare loop, a timed joint-track run)
 
 CALLS = 2000
 LAWS = (("pd", "torque"), ("pd-gravity", "torque"), ("computed-torque", "torque"),
@@ -70,13 +70,6 @@ def law_step(controller: str, mode: str) -> float:
     return per_call(step)
 
 
-def run(controller: str, mode: str) -> tuple[float, int]:
-    exp, loops = resolve(load("puma560", controller=controller, mode=mode, duration=1.0))
-    t0 = time.perf_counter()
-    res, _ = simulate(exp, loops)
-    return time.perf_counter() - t0, len(res.t) - 1
-
-
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=5)
@@ -88,8 +81,8 @@ def main() -> None:
     print(f"\n{'law':<24}{'mode':<9}{'µs/step':>9}{'× rnea':>8}{'run (ms)':>10}{'bare (ms)':>11}{'ratio':>7}")
     for controller, mode in LAWS:
         us = min(law_step(controller, mode) for _ in range(args.repeat))
-        run(controller, mode)                                   # warm up (caches, pools)
-        t, steps = min(run(controller, mode) for _ in range(args.repeat))
+        joint_track(controller, mode=mode)                      # warm up (caches)
+        t, steps = min(joint_track(controller, mode=mode) for _ in range(args.repeat))
         b = min(bare_loop(puma, steps) for _ in range(args.repeat))
         print(f"{controller:<24}{mode:<9}{us:>9.1f}{us / base['rnea']:>8.1f}{t * 1e3:>10.1f}{b * 1e3:>11.1f}"
               f"{t / b:>7.2f}")

@@ -4,7 +4,6 @@ out by hand from the URDF's and the robot file's numbers, the error envelope and
 error recomputed from the run's raw samples. Tolerances are stated where they are used."""
 from __future__ import annotations
 
-import contextlib
 
 import numpy as np
 import plotly.graph_objects as go
@@ -15,8 +14,8 @@ from app.experiments.registry import get
 from app.figures import adaptive as fa
 from app.lessons import load_lessons
 from app.page.exercises import evaluate
-from app.ui.views import ViewContext
 from app.ui.views import adaptive as views
+from fake_view import fake_context
 
 LESSON = load_lessons()["adaptive-control"]
 TRACK = get("joint-track")
@@ -166,23 +165,8 @@ def test_parameter_units(name, unit):
 
 
 # --- the views ------------------------------------------------------------------------------------------
-class _Gui:
-    def add_plotly(self, fig, aspect, config):
-        return type("H", (), {"figure": None, "remove": lambda self: None})()
-
-    def add_folder(self, title, expand_by_default=True):
-        return type("F", (contextlib.nullcontext,), {"remove": lambda self: None})()
-
-    def add_markdown(self, text):
-        return type("M", (), {"content": text})()
-
-
-class _Client:
-    gui = _Gui()
-
-
 def _ctx():
-    return ViewContext(_Client(), LESSON, contextlib.nullcontext, lambda title: contextlib.nullcontext())
+    return fake_context(LESSON)
 
 
 @pytest.mark.parametrize("controller, fixed", [("adaptive-slotine-li", 0.0508), ("adaptive-rls", 0.0471)])

@@ -4,7 +4,6 @@ computations — the 2R arm's gravity, inertia and potential written out by hand
 numbers. Tolerances are stated where they are used."""
 from __future__ import annotations
 
-import contextlib
 import math
 
 import numpy as np
@@ -19,8 +18,8 @@ from app.experiments.registry import get
 from app.figures import whole_arm as fw
 from app.lessons import load_lessons
 from app.page.exercises import evaluate
-from app.ui.views import ViewContext
 from app.ui.views import whole_arm as views
+from fake_view import fake_context
 
 LESSONS = load_lessons()
 LESSON = LESSONS["pd-whole-arm"]
@@ -227,23 +226,8 @@ def test_the_rise_is_written_even_at_round_off():
     assert fw.rise_text(0.25, 33.5) == "0.25 J"
 
 
-class _Gui:
-    def add_plotly(self, fig, aspect, config):
-        return type("H", (), {"figure": None, "remove": lambda self: None})()
-
-    def add_folder(self, title, expand_by_default=True):
-        return type("F", (contextlib.nullcontext,), {"remove": lambda self: None})()
-
-    def add_markdown(self, text):
-        return type("M", (), {"content": text})()
-
-
-class _Client:
-    gui = _Gui()
-
-
 def _ctx():
-    return ViewContext(_Client(), LESSON, contextlib.nullcontext, lambda title: contextlib.nullcontext())
+    return fake_context(LESSON)
 
 
 def test_the_views_draw_the_lessons_run():

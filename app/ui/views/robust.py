@@ -23,15 +23,19 @@ def _time_axes(n: int) -> tuple[str, ...]:
     return tuple("x" if i == 0 else f"x{i + 1}" for i in range(n))
 
 
-class PredictionView(PlotView):
-    """Feedback linearization's promise, e(t) from e(0) with ė(0) = 0, over the simulated error."""
-
-    title = "Error vs prediction"
+class _JointRows(PlotView):
+    """A chart with one row per shown joint, sharing the time axis."""
 
     def __init__(self, ctx: ViewContext):
         self.joints = ctx.lesson.scenario.shown_joints
         self.time_axes = _time_axes(len(self.joints))
         super().__init__(ctx)
+
+
+class PredictionView(_JointRows):
+    """Feedback linearization's promise, e(t) from e(0) with ė(0) = 0, over the simulated error."""
+
+    title = "Error vs prediction"
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         exp, res = a.exp, s.result
@@ -46,13 +50,8 @@ class PredictionView(PlotView):
                                      bool(res.stable), res.reason))
 
 
-class SurfaceView(PlotView):
+class SurfaceView(_JointRows):
     title = "Sliding surface"
-
-    def __init__(self, ctx: ViewContext):
-        self.joints = ctx.lesson.scenario.shown_joints
-        self.time_axes = _time_axes(len(self.joints))
-        super().__init__(ctx)
 
     def simulated(self, a: Analysis, s: Simulation) -> None:
         exp, res = a.exp, s.result
