@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from app.experiments.registry import get
-from app.experiments.joint_track.design import dkk_range, switching_parts
+from app.experiments.joint_track.own_gains import dkk_range, switching_parts
 from app.lessons import load_lessons
 from app.page.exercises import evaluate
 

@@ -1,14 +1,22 @@
-"""joint-track, the experiment of chapter I.3: the whole arm follows a joint-space motion (a
-quintic between two poses, or a sine per joint), every joint under pd, pid, feedforward (xi1) or
-computed torque (xi1 + xi2), in voltage or torque mode; the simulated robot may carry an
-unmodelled payload and mass_scale, the controller's model is the nominal robot.
+"""joint-track, the experiment of chapters I.3–I.4: the whole arm follows a joint-space motion (a
+quintic between two poses, or one or two sines per joint), under independent joint laws (pd, pid,
+feedforward xi1, computed torque xi1 + xi2) or the whole-arm laws of I.4 (pd-gravity, feedback
+linearization, sliding mode, Slotine–Li and RLS adaptive, gain scheduling), in voltage or torque
+mode; the simulated robot may carry an unmodelled payload and mass_scale, the controller's model
+is the nominal robot.
 
-    spec      what it accepts: JointTrack, PARAMS, CONTROLLERS, MOTIONS, MODES
-    design    resolve(): poses, per-joint values, the default gains (joint-step's rule)
-    laws      the control law of each controller and mode (LinkFeedforward for torque mode)
-    simulate  the two robots, the motion, the rest state, the run, the metrics; run_job()
-    protocol  analyse, simulation, from_lesson, values_of, QUANTITIES
-    cli       `armlab run joint-track`
+    spec        what it accepts: JointTrack, PARAMS, CONTROLLERS, MOTIONS, MODES; JointLoop
+    values      one value per joint, poses within the limits, the default target
+    trajectory  the planned motion (quintic, sine, two sines)
+    design      resolve(): every value checked and filled, the default gains (joint-step's rule)
+    own_gains   the I.4 laws' own gains and the defaults they size along the motion
+    laws        the control law of each controller and mode (LinkFeedforward for torque mode)
+    simulate    the two robots, the rest state, the run, the metrics; run_job()
+    chattering  the command's turns and variation, the error envelope, the sliding surface
+    lyapunov, rest, scheduling   V over the hold, the PD's rest point, a scheduled loop's ω_n, ζ
+    protocol    analyse, simulation, from_lesson, values_of, QUANTITIES (+ whole_arm,
+                robust_quantities, adaptive_quantities)
+    cli         `armlab run joint-track`
 
 TYPE is this experiment behind the protocol of app.experiments.base.
 """

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.control.adaptive import GainScheduledPD
-from app.experiments.joint_track.design import motion
+from app.experiments.joint_track.trajectory import motion
 
 SAMPLES = 200
 

@@ -7,7 +7,8 @@ import numpy as np
 
 from app.control import TimedLaw
 from app.experiments.joint_track.chattering import control_metrics, error_envelope, sliding_metrics
-from app.experiments.joint_track.design import motion, resolve
+from app.experiments.joint_track.design import resolve
+from app.experiments.joint_track.trajectory import motion
 from app.experiments.joint_track.lyapunov import hold_metrics, holds_lyapunov
 from app.experiments.joint_track.laws import make_law
 from app.experiments.joint_track.spec import ADAPTIVE, JointTrack

@@ -114,3 +114,16 @@ def fields(values: dict) -> dict:
 
 def load(robot: str, **kw) -> JointTrack:
     return JointTrack(robot=load_robot(robot), **fields(kw))
+
+
+@dataclass(frozen=True)
+class JointLoop:
+    """One joint's loop as the controller designs it (nominal model). Gains in the mode's units:
+    voltage: V/rad, V·s/rad, V/(rad·s) motor side; torque: N·m/rad, N·m·s/rad, N·m/(rad·s) link."""
+
+    Kp: float
+    Kd: float
+    Ki: float
+    J_eff: float     # worst case J_m + r² d_kk, motor side, kg·m²
+    B_eff: float     # B_m + K_b K_m / R, motor side, N·m·s/rad
+    r: float

@@ -11,7 +11,8 @@ import numpy as np
 from app.analysis.error_dynamics import error_overshoot, second_order_error
 from app.experiments.joint_track import Analysis, Simulation
 from app.experiments.joint_track.chattering import surface
-from app.experiments.joint_track.design import dkk_range, motion, switching_parts
+from app.experiments.joint_track.own_gains import dkk_range, switching_parts
+from app.experiments.joint_track.trajectory import motion
 from app.experiments.joint_track.scheduling import loop_along
 from app.figures import robust as fr
 from app.figures.common import fmt, message_spec

@@ -12,7 +12,7 @@ from typing import Callable
 import numpy as np
 
 from app.experiments.joint_track import Analysis, Simulation
-from app.experiments.joint_track.design import OWN_GAINS
+from app.experiments.joint_track.own_gains import OWN_GAINS
 from app.experiments.joint_track.parts import table_errors, xi2_parts
 from app.experiments.joint_track.simulate import motion
 from app.figures import tracking as ft
