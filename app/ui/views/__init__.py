@@ -7,22 +7,12 @@ from __future__ import annotations
 
 from typing import Callable
 
-from app.ui.views import core, diagram, friction, joint, pd, pid, pose, task, track, tuning
-from app.ui.views import whole_arm
-from app.ui.views import adaptive
-from app.ui.views import robust
+from app.ui.views import (adaptive, core, diagram, friction, joint, pd, pid, pose, robust, task, track, tuning,
+                          whole_arm)
 from app.ui.views.base import PlotView, View, ViewContext
 
-VIEWS: dict[str, Callable[[ViewContext], View]] = {**core.VIEWS, **pid.VIEWS, **pd.VIEWS, **joint.VIEWS, **diagram.VIEWS,
-                                                      **track.VIEWS, **tuning.VIEWS, **friction.VIEWS,
-                                                      **task.VIEWS, **pose.VIEWS}
-VIEWS.update(whole_arm.VIEWS)
-VIEWS.update(adaptive.VIEWS)
-VIEWS.update(robust.VIEWS)
-PLOTS: tuple[str, ...] = (core.PLOTS + pid.PLOTS + pd.PLOTS + joint.PLOTS + diagram.PLOTS + track.PLOTS + tuning.PLOTS
-                          + friction.PLOTS + task.PLOTS + pose.PLOTS)
-PLOTS += whole_arm.PLOTS
-PLOTS += adaptive.PLOTS
-PLOTS += robust.PLOTS
+MODULES = (core, pid, pd, joint, diagram, track, tuning, friction, task, pose, whole_arm, robust, adaptive)
+VIEWS: dict[str, Callable[[ViewContext], View]] = {name: f for m in MODULES for name, f in m.VIEWS.items()}
+PLOTS: tuple[str, ...] = tuple(name for m in MODULES for name in m.PLOTS)
 
 __all__ = ["VIEWS", "PLOTS", "View", "PlotView", "ViewContext"]
