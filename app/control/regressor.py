@@ -70,20 +70,36 @@ class Regressor:
         self.n_bodies = self._model.njoints - 1
         self.names = parameter_names(self.n_bodies, self.n, friction)
         self.p = len(self.names)
+        self._links = 10 * self.n_bodies
+        self._diag = np.arange(self.n)
+        # the same kinematics without gravity: Slotine–Li's velocity part alone
+        self._model0 = self._model.copy()
+        self._model0.gravity.linear = np.zeros(3)
+        self._data0 = self._model0.createData()
+
+    def _assemble(self, links: np.ndarray, qdd: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """[links | diag(q̈) | diag(q̇)] without building the diagonal matrices."""
+        out = np.zeros((self.n, self.p))
+        out[:, :self._links] = links
+        k = self._diag
+        out[k, self._links + k] = qdd
+        if self.friction:
+            out[k, self._links + self.n + k] = qd
+        return out
 
     def __call__(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         """Y(q, q̇, q̈), shape (n, p): Y π = D q̈ + C q̇ + g + I_a q̈ (+ F_v q̇)."""
-        links = pin.computeJointTorqueRegressor(self._model, self._data, q, qd, qdd)
-        blocks = [links, np.diag(qdd)]
-        if self.friction:
-            blocks.append(np.diag(qd))
-        return np.hstack(blocks)
+        return self._assemble(pin.computeJointTorqueRegressor(self._model, self._data, q, qd, qdd), qdd, qd)
 
     def slotine_li(self, q: np.ndarray, qd: np.ndarray, qd_r: np.ndarray, qdd_r: np.ndarray) -> np.ndarray:
-        """Y(q, q̇, q̇_r, q̈_r): Y π = D q̈_r + C(q, q̇) q̇_r + g + I_a q̈_r (+ F_v q̇_r)."""
-        zero = np.zeros(self.n)
-        return (self(q, (qd + qd_r) / 2, qdd_r) - self(q, (qd - qd_r) / 2, zero)
-                + self(q, zero, zero))
+        """Y(q, q̇, q̇_r, q̈_r): Y π = D q̈_r + C(q, q̇) q̇_r + g + I_a q̈_r (+ F_v q̇_r).
+
+        C(q, a) b is symmetric in a and b, so with u = (q̇ + q̇_r)/2, w = (q̇ − q̇_r)/2,
+        C(q, u) u − C(q, w) w = C(q, q̇) q̇_r: the regressor at (u, q̈_r) less the velocity part at w,
+        the latter from the model without gravity (two calls)."""
+        links = (pin.computeJointTorqueRegressor(self._model, self._data, q, (qd + qd_r) / 2, qdd_r)
+                 - pin.computeJointTorqueRegressor(self._model0, self._data0, q, (qd - qd_r) / 2, np.zeros(self.n)))
+        return self._assemble(links, qdd_r, qd_r)
 
     def parameters(self, robot: Robot | None = None) -> np.ndarray:
         """π of `robot` (default: the regressor's own robot) in this regressor's columns."""
