@@ -159,3 +159,14 @@ def test_gain_scheduling_holds_the_design_and_kd_stays_positive():
     assert np.all(np.array(a.exp.Kd) > 0)                       # at the slider's lowest ω_n and ζ
     assert L.J_eff[:, 0].max() / L.J_eff[:, 0].min() == pytest.approx(2.16, abs=0.02)
     assert not s.metrics["saturated"]
+
+
+def test_the_camera_frames_both_ends_of_the_motion():
+    """The gain-scheduling page starts with the arm straight up (qr) and ends at joint values: both
+    poses are framed (the arm left the view at the start when only a named target was)."""
+    from app.physics.robot import load_robot
+    from app.ui.views.core import scenario_poses
+    puma = load_robot("puma560")
+    start, end = scenario_poses(LESSONS["gain-scheduling"], puma)
+    assert np.allclose(start, puma.poses["qr"]) and np.allclose(end, [1.5, 0, -1.5708, 0, 0, 0])
+    assert len(scenario_poses(LESSONS["computed-torque"], puma)) == 2

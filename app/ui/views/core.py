@@ -98,6 +98,19 @@ def _ringed_joint(lesson, robot) -> int | None:
     return j - 1 if isinstance(j, int) and 1 <= j <= robot.model.nv else None
 
 
+def scenario_poses(lesson, robot) -> tuple[np.ndarray, ...]:
+    """The poses the lesson's motion starts and ends at (named, or joint values), for the camera
+    to frame: the arm stays in view all along."""
+    out = []
+    for field in ("start_pose", "target_pose"):
+        value = getattr(lesson.scenario, field, None)
+        if isinstance(value, str) and value in robot.poses:
+            out.append(np.asarray(robot.poses[value], float))
+        elif value is not None and not isinstance(value, str) and len(value) == robot.nq:
+            out.append(np.asarray(value, float))
+    return tuple(out)
+
+
 class ArmView(View):
     """The arm in 3D with the ghost of its reference pose and the end effector's path, replaying
     each new simulation on a timeline (the "Motion" folder: play/pause, speed, time slider)."""
@@ -107,9 +120,7 @@ class ArmView(View):
 
         robot = load_robot(ctx.lesson.robot)
         self.joint = _ringed_joint(ctx.lesson, robot)
-        target = getattr(ctx.lesson.scenario, "target_pose", None)
-        visits = (robot.poses[target],) if target in robot.poses else ()
-        self.arm = scene.ArmScene(ctx.client.scene, robot, self.joint, visits=visits)
+        self.arm = scene.ArmScene(ctx.client.scene, robot, self.joint, visits=scenario_poses(ctx.lesson, robot))
         self.ghost = scene.ArmScene(ctx.client.scene, robot, None, root="/armlab/ghost", ghost=True)
         self.trace = scene.Trace(ctx.client.scene, robot)
         ctx.on_camera(self.arm)
