@@ -50,13 +50,6 @@ class RigidModel:
         D = pin.crba(self.model, self.data, q)
         return np.triu(D) + np.triu(D, 1).T
 
-    def coriolis(self, q, qd) -> np.ndarray:
-        """Ĉ(q, q̇), the matrix (Christoffel form)."""
-        return pin.computeCoriolisMatrix(self.model, self.data, q, qd)
-
-    def gravity(self, q) -> np.ndarray:
-        return pin.computeGeneralizedGravity(self.model, self.data, q)
-
     def reference_torque(self, q, qd, qd_r, qdd_r) -> np.ndarray:
         """D̂(q) q̈_r + Ĉ(q, q̇) q̇_r + ĝ(q) + B̂ q̇_r, by three rnea calls: the Christoffel form is
         the symmetric bilinear h(a, b) = C(q, a) b = C(q, b) a, whose h(v, v) = rnea(q, v, 0) − g, so

@@ -71,9 +71,9 @@ def reach_index(s: np.ndarray, phi: np.ndarray) -> list[int | None]:
     return out
 
 
-def model_error(exp, res, reference, plant, model, every: int = 5) -> np.ndarray:
-    """max over the run (every `every`-th step) of |Δ_k|, N·m, Δ as in the module docstring."""
-    arm, own = RigidModel(plant), RigidModel(model)
+def model_error(exp, res, reference, arm: RigidModel, own: RigidModel, plant, every: int = 5) -> np.ndarray:
+    """max over the run (every `every`-th step) of |Δ_k|, N·m, Δ as in the module docstring (arm:
+    the simulated robot `plant` as a RigidModel, own: the controller's model)."""
     lam = np.asarray(exp.lam, float)
     _, qd_ref, qdd_ref = reference.sample_many(res.t)
     worst = np.zeros(plant.nq)
@@ -94,7 +94,7 @@ def sliding_metrics(exp, res, reference, plant, model) -> dict:
     after = [None if i is None else float(np.max(np.abs(res.error[i:, k]))) for k, i in enumerate(reach)]
     arm = RigidModel(plant)
     d_max = np.max([np.diag(arm.mass(q)) for q in res.q[::max(1, len(res.t) // 50)]], axis=0)
-    delta = model_error(exp, res, reference, plant, model)
+    delta = model_error(exp, res, reference, arm, RigidModel(model), plant)
     return {"s_max": np.max(np.abs(s), axis=0).tolist(),
             "layer_bound": (phi / lam).tolist(),
             "reached_at": [None if i is None else float(res.t[i]) for i in reach],

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from app.control.multivariable import RigidModel
 from app.experiments.joint_track.rest import LAWS, compensated, rest_error
 
 
@@ -24,15 +25,13 @@ def lyapunov(plant, t, q, qd, q_star, Kp, with_potential: bool, model_hat=None, 
     """V at every sample (rows of q, qd) for the constant target q_star and gains Kp (link side);
     with_potential adds U(q) of the plant less Û(q) of `model_hat` (None: Û = 0). parts: return
     (V, the kinetic energy ½ q̇ᵀ D q̇) instead."""
-    model = plant.model.copy()
-    model.armature = np.array([a.armature for a in plant.actuators])
-    data = model.createData()
+    arm = RigidModel(plant)                       # D(q) with the rotors' J_m/r²
+    model, data = arm.model, arm.data
     other = None if model_hat is None else (model_hat.model, model_hat.model.createData())
     Kp = np.broadcast_to(np.asarray(Kp, float), np.asarray(q_star).shape)
     V, T = np.empty(len(t)), np.empty(len(t))
     for k in range(len(t)):
-        M = pin.crba(model, data, q[k])
-        M = np.triu(M) + np.triu(M, 1).T
+        M = arm.mass(q[k])
         e = q_star - q[k]
         T[k] = 0.5 * qd[k] @ M @ qd[k]
         V[k] = T[k] + 0.5 * e @ (Kp * e)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from app.control.adaptive import GainScheduledPD
+from app.control.multivariable import RigidModel
 from app.experiments.joint_track.spec import JointLoop, JointTrack
 from app.experiments.joint_track.trajectory import motion
 from app.experiments.joint_track.values import per_joint
@@ -61,9 +62,8 @@ def _max_dkk(exp: JointTrack, samples: int = 64) -> np.ndarray:
 def dkk_range(exp: JointTrack, samples: int = 64) -> tuple[np.ndarray, np.ndarray]:
     """(min, max) of d̂_kk (links + J_m/r²) of the nominal model along the motion."""
     ref, total, _ = motion(exp)
-    model = exp.robot.variant()
-    arm = np.array([a.armature for a in model.actuators])
-    d = np.array([np.diag(model.mass_matrix(q)) + arm for q in ref.sample_many(np.linspace(0.0, total, samples))[0]])
+    arm = RigidModel(exp.robot.variant())
+    d = np.array([np.diag(arm.mass(q)) for q in ref.sample_many(np.linspace(0.0, total, samples))[0]])
     return d.min(axis=0), d.max(axis=0)
 
 

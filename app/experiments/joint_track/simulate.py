@@ -38,7 +38,7 @@ def rest_of_law(law, plant, q_star, tol: float = 1e-12):
         if np.max(np.abs(r)) < tol * (1 + np.max(np.abs(plant.gravity(q)))):
             return q
         h = 1e-7
-        J = np.column_stack([(f(q + h * np.eye(len(q))[k]) - r) / h for k in range(len(q))])
+        J = np.column_stack([(f(q + h * step) - r) / h for step in np.eye(len(q))])
         try:
             q = q - np.linalg.solve(J, r)
         except np.linalg.LinAlgError:
