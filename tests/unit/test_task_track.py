@@ -30,7 +30,8 @@ def planar_fk(q):
 
 def test_registered():
     assert get("task-track") is TYPE
-    assert TYPE.controllers == ("igm",) and set(TYPE.references) == {"line", "circle"}
+    assert TYPE.controllers == ("igm", "inverse-jacobian", "transpose-jacobian", "cartesian-fl", "impedance")
+    assert set(TYPE.references) == {"line", "circle"}
 
 
 # --- the path -----------------------------------------------------------------------------------

@@ -1,6 +1,7 @@
 """task-track, the experiment of chapter II: the end effector follows a straight line or a half
 circle from A to B (quintic timing over T_move, then held), under the elementary controller of
-II.2.1 (scheme "igm": x*(t) → the IGM on one aspect → q*(t) → joint-track's joint loops), with
+II.2.1 (scheme "igm": x*(t) → the IGM on one aspect → q*(t) → joint-track's joint loops) or a
+loop closed on x (II.2.2–II.2.3 and impedance: feedback.py, app.control.cartesian), with
 the course's three problems detected: a path that leaves the workspace and BEGIN/END in aspects
 no IGM branch joins (refused before simulating, with where and why), and the joint speeds a
 singularity asks for (measured against the motors', with the drives' saturation, the tip's
@@ -11,6 +12,8 @@ departure from the path and the singularity warnings along the run).
     model     the controller's geometry (l1_error) and the joints' speed limits
     plan      q*(t): the IGM on one aspect along x*(t), its refusals (PlanError)
     design    resolve(): points, orientation, aspect, the plan, the joint loops
+    feedback  the feedback schemes (II.2.2 on): their defaults, the law, the wall
+    contact   the impedance run's contact force, and its rest against the wall
     watch     σ_min along a run, the warnings with hysteresis
     simulate  the run (joint-track's loops follow q*), the tip, the metrics; run_job()
     protocol  analyse, simulation, from_lesson, values_of, QUANTITIES
@@ -36,7 +39,9 @@ TYPE = ExperimentType(
     choices={"scheme": SCHEMES, "path": PATHS, "joint_law": JOINT_LAWS, "mode": MODES, "aspect": ASPECTS},
     quantities=QUANTITIES, from_lesson=from_lesson, analyse=analyse, run_job=run_job, simulation=simulation,
     values_of=values_of, cli=cli,
-    choice_labels={"scheme": {"igm": "IGM + joint loops"},
+    choice_labels={"scheme": {"igm": "IGM + joint loops", "inverse-jacobian": "inverse Jacobian + joint loops",
+                              "transpose-jacobian": "transpose Jacobian", "cartesian-fl": "Cartesian feedback linearization",
+                              "impedance": "impedance (spring and damper at the tip)"},
                    "joint_law": JOINT_TRACK.choice_labels["controller"]})
 
 __all__ = ["TYPE", "ASPECT", "WORKSPACE", "Analysis", "CartesianPath", "Design", "Plan", "PlanError", "QUANTITIES",

@@ -28,11 +28,13 @@ from app.analysis.kinematics import Planar2RGeometry, geometry_of, own_aspect
 from app.experiments.joint_track.design import JointLoop
 from app.experiments.joint_track.design import resolve as resolve_joints
 from app.experiments.joint_track.spec import JointTrack
+from app.experiments.task_track.feedback import resolve_feedback, wall_of
 from app.experiments.task_track.model import controller_robot
 from app.experiments.task_track.path import CartesianPath
 from app.experiments.task_track.plan import ASPECT, Plan, PlanError, matches, plan
-from app.experiments.task_track.spec import ASPECTS, JOINT_LAWS, MODES, PARAMS, PATHS, SCHEMES, TaskTrack
+from app.experiments.task_track.spec import ASPECTS, FEEDBACK, JOINT_LAWS, MODES, PARAMS, PATHS, SCHEMES, TaskTrack
 from app.params import ParamError
+from app.physics.contact import Wall
 
 
 @dataclass(frozen=True, eq=False)
@@ -41,6 +43,7 @@ class Design:
     plan: Plan                       # q*(t) on the controller's model
     joints: JointTrack               # the joint loops' request (joint-track's, resolved), from q*(0)
     loops: tuple[JointLoop, ...]
+    wall: Wall | None = None         # impedance: the wall across the path (feedback.wall_of)
 
 
 def aspects(robot) -> tuple[str, ...]:
@@ -127,6 +130,9 @@ def resolve(exp: TaskTrack) -> tuple[TaskTrack, Design]:
     _choice("joint law", exp.joint_law, JOINT_LAWS)
     _choice("mode", exp.mode, MODES)
     robot = exp.robot
+    if exp.scheme in FEEDBACK and exp.mode != "torque":
+        raise ParamError(f"the {exp.scheme} scheme acts with joint torques at the link: use mode torque "
+                         f"(--mode torque)")
     for name in ("T_move", "l1_error", "threshold", "period", "dt", "coulomb"):
         PARAMS[name].check(float(getattr(exp, name)))
     if not 0 < exp.duration <= 60:
@@ -149,11 +155,14 @@ def resolve(exp: TaskTrack) -> tuple[TaskTrack, Design]:
         if q is not None:
             _same_aspect(robot, q, aspect, which, name, path)
     reference = plan(path, controller_robot(robot, float(exp.l1_error)), aspect, R, exp.dt, seed=q_from)
-    joints = JointTrack(robot=robot, controller=exp.joint_law, mode=exp.mode, q_from=tuple(reference.q[0]),
+    law = exp.joint_law if exp.scheme == "igm" else "pd"      # inverse-jacobian's joint loops are PDs
+    joints = JointTrack(robot=robot, controller=law, mode=exp.mode, q_from=tuple(reference.q[0]),
                         q_to=tuple(reference.q[-1]), duration=exp.duration, Kp=exp.Kp, Kd=exp.Kd, Ki=exp.Ki,
                         T_move=exp.T_move, period=exp.period, dt=exp.dt, coulomb=exp.coulomb)
     joints, loops = resolve_joints(joints)
     exp = replace(exp, x_from=tuple(A.tolist()), x_to=tuple(B.tolist()), aspect=aspect,
                   orientation=None if R is None else tuple(pin.rpy.matrixToRpy(R).tolist()),
                   Kp=joints.Kp, Kd=joints.Kd, Ki=joints.Ki, target_y=float(B[1]), target_z=float(B[2]))
-    return exp, Design(path, reference, joints, loops)
+    if exp.scheme in FEEDBACK:
+        exp = resolve_feedback(exp, reference.q[0])
+    return exp, Design(path, reference, joints, loops, wall_of(exp))

@@ -93,8 +93,12 @@ def from_lesson(lesson, values: dict[str, float]) -> TaskTrack:
 
 
 def values_of(a: Analysis) -> dict[str, float]:
-    """The slider-nameable values the analysis ran with (per-joint values: joint 1's)."""
-    out = {name: float(getattr(a.exp, name)[0] if name in PER_JOINT else getattr(a.exp, name)) for name in PARAMS}
+    """The slider-nameable values the analysis ran with (per-joint values: joint 1's; a value the
+    scheme does not use, left unset: none)."""
+    out = {}
+    for name in PARAMS:
+        v = getattr(a.exp, name)
+        out[name] = None if v is None else float(np.ravel(v)[0] if name in PER_JOINT else v)
     out.update(scheme=a.exp.scheme, path=a.exp.path, joint_law=a.exp.joint_law, mode=a.exp.mode,
                aspect=a.exp.aspect)
     return out

@@ -7,6 +7,12 @@ x: the controller's geometry may carry `l1_error` (m added to link 1's length, t
 joint 1 to joint 2, in the controller's geometric model only) and the tip misses x* by it while
 the joint loops see nothing.
 
+The feedback schemes close a loop on x, measured through the controller's geometric model (so
+l1_error misleads them as well), and act with joint torques (torque mode, app.control.cartesian):
+"inverse-jacobian" and "transpose-jacobian" (II.2.2), "cartesian-fl" (II.2.3, its model at a
+lower rate), "impedance" (beyond the course: a spring and a damper at the tip, pushing on a wall
+that stands across the path, app.physics.contact).
+
 This module: what the experiment accepts and the request itself, TaskTrack.
 """
 from __future__ import annotations
@@ -18,11 +24,19 @@ from app.experiments.joint_track.spec import MODES, PARAMS as JOINT_PARAMS
 from app.params import ParamSpec
 from app.physics.robot import Robot, load_robot
 
-__all__ = ["ASPECTS", "JOINT_LAWS", "MODES", "PARAMS", "PATHS", "PER_JOINT", "SCHEMES", "TaskTrack", "load"]
+__all__ = ["ASPECTS", "FEEDBACK", "JOINT_LAWS", "MODES", "PARAMS", "PATHS", "PER_JOINT", "SCHEMES", "TaskTrack", "load"]
 
-SCHEMES = ("igm",)
+SCHEMES = ("igm", "inverse-jacobian", "transpose-jacobian", "cartesian-fl", "impedance")
+FEEDBACK = SCHEMES[1:]           # the schemes that close a loop on x (II.2.2 on): torque mode only
 PATHS = ("line", "circle")
-PER_JOINT = ("Kp", "Kd", "Ki")   # one value, or one per joint
+PER_JOINT = ("Kp", "Kd", "Ki", "Kp_x", "Kd_x", "wn", "zeta")   # one value, or one per joint (per task axis)
+# which scheme takes which of its own parameters (the others are refused with the owners named)
+OWNERS = {"Kp": ("igm", "inverse-jacobian"), "Kd": ("igm", "inverse-jacobian"), "Ki": ("igm",),
+          "Kp_x": ("transpose-jacobian", "impedance"), "Kd_x": ("transpose-jacobian", "impedance"),
+          "wn": ("cartesian-fl",), "zeta": ("cartesian-fl",), "damping": ("inverse-jacobian", "cartesian-fl"),
+          "gravity_comp": ("inverse-jacobian", "transpose-jacobian", "impedance"), "model_period": ("cartesian-fl",),
+          "wall": ("impedance",), "stiffness": ("impedance",), "wall_damping": ("impedance",),
+          "l1_error": SCHEMES}
 # every aspect name of the arms' inverse geometric models (app.analysis.kinematics)
 ASPECTS = ("elbow up", "elbow down") + tuple(
     f"{arm}, {elbow}, {wrist}" for arm in ("right", "left") for elbow in ("elbow up", "elbow down")
@@ -35,6 +49,19 @@ PARAMS: dict[str, ParamSpec] = {p.name: p for p in (
     ParamSpec("target_y", -3.0, 3.0, "m", "B's world y, in place of --to's (a lesson's draggable target)"),
     ParamSpec("target_z", -3.0, 3.0, "m", "B's world z, in place of --to's (a lesson's draggable target)"),
     ParamSpec("threshold", 1e-4, 0.5, "", "σ_min below which a pose is singular (m/rad; PUMA mixed m/rad, rad/rad)"),
+    ParamSpec("Kp_x", 0.0, 1e6, "N/m", "transpose-Jacobian, impedance: the tip's stiffness per task axis "
+              "(PUMA's orientation axes in N·m/rad)"),
+    ParamSpec("Kd_x", 0.0, 1e5, "N·s/m", "transpose-Jacobian, impedance: the tip's damping per task axis "
+              "(PUMA's orientation axes in N·m·s/rad)"),
+    ParamSpec("wn", 0.1, 500.0, "rad/s", "Cartesian feedback linearization: ω_n of each task axis (K_p = ω_n²)"),
+    ParamSpec("zeta", 0.0, 10.0, "", "Cartesian feedback linearization: ζ of each task axis (K_d = 2ζω_n)"),
+    ParamSpec("damping", 0.0, 0.5, "m", "λ of the damped least-squares inverse Jᵀ(JJᵀ + λ²I)⁻¹ (0: J⁻¹)"),
+    ParamSpec("gravity_comp", 0.0, 1.0, "", "1: ĝ(q) added to the torque; 0: not"),
+    ParamSpec("model_period", 1e-3, 0.5, "s", "Cartesian feedback linearization: M̂, V̂, Ĝ computed every "
+              "model_period (a whole number of control periods), held between"),
+    ParamSpec("wall", 0.0, 3.0, "m", "impedance: the wall stands across the path, this far from A along A→B"),
+    ParamSpec("stiffness", 1e2, 1e5, "N/m", "impedance: the wall's stiffness K_e"),
+    ParamSpec("wall_damping", 0.0, 1e3, "N·s/m", "impedance: the wall's damping B_e"),
     *(JOINT_PARAMS[name] for name in ("period", "dt", "coulomb")),
 )}
 
@@ -61,6 +88,16 @@ class TaskTrack:
     target_y: float | None = None        # B's world y and z in place of x_to's (None: x_to's)
     target_z: float | None = None
     threshold: float = 1e-2
+    Kp_x: float | tuple[float, ...] | None = None     # None: designed at A (design.py)
+    Kd_x: float | tuple[float, ...] | None = None
+    wn: float | tuple[float, ...] = 20.0
+    zeta: float | tuple[float, ...] = 1.0
+    damping: float = 0.0
+    gravity_comp: float = 1.0
+    model_period: float | None = None                 # None: the control period
+    wall: float | None = None                         # None: 3/4 of the way from A to B
+    stiffness: float = 1e4
+    wall_damping: float = 20.0
     period: float = 1e-3
     dt: float = 1e-3
     coulomb: float = 1.0
