@@ -16,10 +16,15 @@ with the damped least-squares inverse J⁺_λ = Jᵀ(J Jᵀ + λ²I)⁻¹ (λ = 
 where J is singular), and in CartesianFL the operational-space model of the controller's
 dynamic model (RigidModel: rotors and viscous friction included)
     M̂ = J⁺ᵀ D̂ J⁺,   V̂ = J⁺ᵀ(Ĉ q̇ + B̂ q̇) − M̂ J̇q̇,   Ĝ = J⁺ᵀ ĝ,
-so that with the exact model, λ = 0 and the model refreshed every sample, τ = D̂ J⁻¹(ẍ_c − J̇q̇) +
-Ĉq̇ + B̂q̇ + ĝ gives the tip ẍ = ẍ* + K_d ė + K_p e: ë + K_d ė + K_p e = 0 on every task axis.
-The course's two rates: M̂, V̂, Ĝ are computed every `model_every` samples and held between;
-x, J and F every sample.
+so that F = M̂(ẍ_c − J̇q̇) + J⁺ᵀ n̂, n̂ = Ĉq̇ + B̂q̇ + ĝ, ẍ_c = ẍ* + K_d ė + K_p e. The part V̂ + Ĝ
+that stands for n̂ is applied as the joint torques it stands for (Jᵀ J⁻ᵀ n̂ = n̂):
+    τ = Jᵀ M̂ (ẍ_c − J̇q̇) + n̂,
+the course's law where J is invertible, and one that damping keeps safe near a singularity: there
+M = J⁻ᵀ D J⁻¹ grows like 1/σ_min², while M̂ with λ > 0 stays bounded (its largest eigenvalue
+≤ ‖D̂‖/(4λ²)), and gravity is never filtered out with it. With the exact model, λ = 0 and the
+model refreshed every sample, τ = D̂ J⁻¹(ẍ_c − J̇q̇) + n̂ leaves the tip ẍ = ẍ_c: ë + K_d ė + K_p e
+= 0 on every task axis. The course's two rates: M̂, J̇q̇ and n̂ (so V̂ and Ĝ) are computed every
+`model_every` samples and held between; x, J, e and F every sample.
 """
 from __future__ import annotations
 
@@ -183,16 +188,13 @@ class CartesianFL(_CartesianLaw):
         self._held = None
 
     def operational_model(self, q, qd, J) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(M̂, V̂, Ĝ) at (q, q̇)."""
+        """(M̂ = J⁺ᵀ D̂ J⁺, J̇q̇, n̂ = Ĉq̇ + B̂q̇ + ĝ) at (q, q̇): the held model."""
         Jinv = damped_inverse(J, self.damping)
-        D = self.arm.mass(q)
-        g = self.gravity(q)
-        n = self.arm.inverse_dynamics(q, qd, np.zeros_like(qd)) - g       # Ĉ q̇ + B̂ q̇
-        M = Jinv.T @ D @ Jinv
-        return M, Jinv.T @ n - M @ self.frame.drift(q, qd), Jinv.T @ g
+        M = Jinv.T @ self.arm.mass(q) @ Jinv
+        return M, self.frame.drift(q, qd), self.arm.inverse_dynamics(q, qd, np.zeros_like(qd))
 
     def torque(self, s, J, e, e_dot, xd, xdd_ref):
         if self._held is None or s.k % self.model_every == 0:
             self._held = self.operational_model(s.q, s.qd, J)
-        M, V, G = self._held
-        return J.T @ (M @ (xdd_ref + self.Kd * e_dot + self.Kp * e) + V + G)
+        M, drift, n = self._held
+        return J.T @ (M @ (xdd_ref + self.Kd * e_dot + self.Kp * e - drift)) + n

@@ -20,7 +20,6 @@ import numpy as np
 from app.analysis.kinematics import Planar2RGeometry, geometry_of
 from app.control.cartesian import CartesianFL, Impedance, InverseJacobian, TaskFrame, TaskReference, \
     TransposeJacobian
-from app.experiments.joint_track.values import per_joint
 from app.experiments.task_track.spec import FEEDBACK, PARAMS, TaskTrack
 from app.params import ParamError
 from app.physics.contact import Wall
@@ -48,6 +47,14 @@ def task_inertia(robot, q) -> np.ndarray:
     return np.linalg.inv(J @ np.linalg.solve(D, J.T))
 
 
+def per_axis(name: str, value, m: int) -> tuple[float, ...]:
+    """One value for every task axis, or exactly m of them, each checked against PARAMS[name]."""
+    vals = (value,) if np.isscalar(value) else tuple(value)
+    if len(vals) not in (1, m):
+        raise ParamError(f"{name} needs 1 value or {m} (one per task axis), got {len(vals)}")
+    return tuple(PARAMS[name].check(float(v)) for v in vals) * (m if len(vals) == 1 else 1)
+
+
 def resolve_feedback(exp: TaskTrack, q_start: np.ndarray) -> TaskTrack:
     """The feedback scheme's own values checked and filled (the joint gains are design.py's)."""
     robot, m = exp.robot, task_size(exp.robot)
@@ -60,14 +67,9 @@ def resolve_feedback(exp: TaskTrack, q_start: np.ndarray) -> TaskTrack:
         lam = np.diag(task_inertia(robot.variant(), q_start))
         for name, default in (("Kp_x", lam * OMEGA_X**2), ("Kd_x", 2.0 * lam * OMEGA_X)):
             value = getattr(exp, name)
-            kw[name] = tuple(float(v) for v in default) if value is None else per_joint(name, value, m)
-            for v in kw[name]:
-                PARAMS[name].check(v)
+            kw[name] = per_axis(name, tuple(default) if value is None else value, m)
     if exp.scheme == "cartesian-fl":
-        kw["wn"], kw["zeta"] = per_joint("wn", exp.wn, m), per_joint("zeta", exp.zeta, m)
-        for name in ("wn", "zeta"):
-            for v in kw[name]:
-                PARAMS[name].check(v)
+        kw["wn"], kw["zeta"] = per_axis("wn", exp.wn, m), per_axis("zeta", exp.zeta, m)
         period = exp.period if exp.model_period is None else PARAMS["model_period"].check(float(exp.model_period))
         n = round(period / exp.period)
         if n < 1 or abs(n * exp.period - period) > 1e-9 * period:
