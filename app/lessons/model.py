@@ -18,6 +18,7 @@ VIEW_NAMES += ("task_arm", "path_error", "task_readout", "pose_arm", "sigma_q2",
 VIEW_NAMES += ("lyapunov_hold", "rest_error_kp", "rest_readout")
 VIEW_NAMES += ("estimates", "error_envelope", "adaptive_readout")
 VIEW_NAMES += ("error_prediction", "sliding_surface", "joint_torque", "robust_readout", "scheduled_loop")
+VIEW_NAMES += ("scheme_compare", "tip_step", "operational_inertia", "period_sweep", "contact_force", "cartesian_readout")
 
 # Buttons a lesson may offer (`actions:`, shown by the view "actions"), each with the sliders it
 # sets; app/ui/views/pd.py ACTION_RULES implements exactly these (a unit test checks).

@@ -311,7 +311,9 @@ class Session:
         bottom.dock_below(top)
         self._lesson_handles += [top, bottom]
         with bottom.add_tab("Lesson"):
-            gui.add_markdown(f"### {lesson.title}\n\n*Course chapter {lesson.chapter}*\n\n{lesson.body}")
+            where = ("Beyond the course's notes, after its chapter II" if lesson.chapter.startswith("III")
+                     else f"Course chapter {lesson.chapter}")
+            gui.add_markdown(f"### {lesson.title}\n\n*{where}*\n\n{lesson.body}")
         panel_of = {name: (top if i == 0 else bottom) for i, name in enumerate(plots)}
         placed: set[str] = set()
 

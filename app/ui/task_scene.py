@@ -183,3 +183,40 @@ class TargetGizmo:
 
     def remove(self) -> None:
         scene.remove_all([self.marker, self.handle])
+
+
+WALL_RGB = (134, 142, 150)         # the contact preview's wall: a translucent grey slab
+WALL_SIZE = (0.5, 0.5, 0.01)       # m: its face, and its thickness (drawn behind the face)
+
+
+def wall_pose(point, normal) -> tuple[np.ndarray, np.ndarray]:
+    """(wxyz, centre) of the slab whose face passes through `point` with the unit `normal` out of
+    it: the box's z axis along the normal, its centre half a thickness inside the wall."""
+    import pinocchio as pin
+
+    n = np.asarray(normal, float)
+    z = np.array([0.0, 0.0, 1.0])
+    axis = np.cross(z, n)
+    s, c = np.linalg.norm(axis), float(z @ n)
+    R = np.eye(3) if s < 1e-12 else pin.exp3(axis / s * np.arctan2(s, c))
+    if s < 1e-12 and c < 0:
+        R = np.diag([1.0, -1.0, -1.0])
+    q = pin.Quaternion(R)
+    return np.array([q.w, q.x, q.y, q.z]), np.asarray(point, float) - n * WALL_SIZE[2] / 2
+
+
+class WallSlab:
+    """The wall of an impedance run, drawn where the simulation has it (hidden when there is none)."""
+
+    def __init__(self, sc, root: str = "/armlab/wall"):
+        self.handle = sc.add_box(root, color=WALL_RGB, dimensions=WALL_SIZE, opacity=0.45, visible=False)
+
+    def show(self, wall) -> None:
+        if wall is None:
+            self.handle.visible = False
+            return
+        wxyz, centre = wall_pose(wall.point, wall.normal)
+        self.handle.wxyz, self.handle.position, self.handle.visible = wxyz, centre, True
+
+    def remove(self) -> None:
+        self.handle.remove()

@@ -19,6 +19,8 @@ from app.experiments.joint_track.protocol import scenario_values
 from app.experiments.task_track import watch
 from app.experiments.task_track.design import Design, resolve
 from app.experiments.task_track.model import controller_robot, speed_limits
+from app.experiments.task_track.contact import contact_force
+from app.experiments.task_track.predictions import lag, sag
 from app.experiments.task_track.simulate import run_job, tip
 from app.experiments.task_track.spec import PARAMS, PER_JOINT, TaskTrack
 from app.params import ParamError
@@ -54,6 +56,8 @@ class Simulation(JointSimulation):
 
     x: np.ndarray                    # (N, 3) the simulated tip, m
     x_ref: np.ndarray                # (N, 3) x*(t)
+    force: np.ndarray | None = None  # impedance: the wall's normal force on the tip at every step, N
+    depth: np.ndarray | None = None  # impedance: how deep the tip is in the wall, m (< 0: off it)
 
 
 def analyse(exp: TaskTrack) -> Analysis:
@@ -68,7 +72,11 @@ def simulation(a: Analysis, *raw) -> Simulation:
     if len(raw) == 1 and isinstance(raw[0], tuple):
         raw = raw[0]
     res, m, us = raw if raw else run_job(a.exp, a.design)
-    return Simulation(res.t, res.q, m, res, us, tip(a.exp.robot, res.q)[0], a.design.path.sample(res.t)[0])
+    X = tip(a.exp.robot, res.q)[0]
+    wall = a.design.wall
+    force = None if wall is None else contact_force(a.exp.robot, wall, res.q, res.qd)
+    return Simulation(res.t, res.q, m, res, us, X, a.design.path.sample(res.t)[0], force,
+                      None if wall is None else wall.depth(X))
 
 
 _TEXTS = ("scheme", "path", "joint_law", "mode", "aspect", "x_from", "x_to", "orientation")
@@ -117,6 +125,25 @@ def _speed(which: str, k: int | None = None):
     return get
 
 
+def _contact(key: str):
+    return lambda a, s: None if s is None or "contact_force" not in s.metrics else float(s.metrics["contact_force"][key])
+
+
+def _impact_ratio(a, s):
+    if s is None or "contact_force" not in s.metrics or s.metrics["contact_force"]["final"] <= 0:
+        return None
+    f = s.metrics["contact_force"]
+    return float(f["peak"] / f["final"])
+
+
+def _rest_force(a):
+    from app.experiments.task_track.contact import equilibrium
+    from app.experiments.task_track.feedback import plane
+
+    wall = a.design.wall
+    return None if wall is None else equilibrium(wall, a.exp.Kp_x, a.design.path.B, plane(a.exp.robot))[1]
+
+
 PER_JOINT_QUANTITIES = tuple(q for k in range(6) for q in (
     Quantity(f"peak_reference_speed_j{k + 1}", f"peak speed q*(t) asks of joint {k + 1}", "rad/s", "linear",
              lambda a, s, k=k: float(a.peak_speed[k]) if k < a.peak_speed.size else None),
@@ -149,4 +176,14 @@ QUANTITIES: dict[str, Quantity] = {q.name: q for q in PER_JOINT_QUANTITIES + (
     Quantity("max_joint_error", "largest |q* − q| of the worst joint", "rad", "sim", _sim("max_joint_error", max)),
     Quantity("us_per_step", "controller cost per control step", "µs", "sim",
              lambda a, s: None if s is None else float(s.us_per_step)),
+    Quantity("predicted_sag", "transpose scheme without ĝ: |K_px⁻¹ J⁻ᵀ g| at B", "m", "linear",
+             lambda a, s: float(np.linalg.norm(sag(a.exp, a.design))) if a.exp.Kp_x is not None else None),
+    Quantity("predicted_lag", "K_dx v_peak / K_px, the lag of a tip damped on ẋ", "m", "linear",
+             lambda a, s: lag(a.exp, a.design) if a.exp.Kp_x is not None else None),
+    Quantity("contact_force_peak", "largest force of the wall on the tip", "N", "sim", _contact("peak")),
+    Quantity("contact_force_final", "the wall's force on the tip at the end", "N", "sim", _contact("final")),
+    Quantity("contact_force_predicted", "the wall's force at rest, springs in series", "N", "linear",
+             lambda a, s: _rest_force(a)),
+    Quantity("impact_ratio", "peak over final contact force", "", "sim", _impact_ratio),
+    Quantity("contacts", "how many times the tip touched the wall", "", "sim", _sim("contacts")),
 )}

@@ -7,11 +7,11 @@ from __future__ import annotations
 
 from typing import Callable
 
-from app.ui.views import (adaptive, core, diagram, friction, joint, pd, pid, pose, robust, task, track, tuning,
+from app.ui.views import (adaptive, cartesian, core, diagram, friction, joint, pd, pid, pose, robust, task, track, tuning,
                           whole_arm)
 from app.ui.views.base import PlotView, View, ViewContext
 
-MODULES = (core, pid, pd, joint, diagram, track, tuning, friction, task, pose, whole_arm, robust, adaptive)
+MODULES = (core, pid, pd, joint, diagram, track, tuning, friction, task, pose, whole_arm, robust, adaptive, cartesian)
 VIEWS: dict[str, Callable[[ViewContext], View]] = {name: f for m in MODULES for name, f in m.VIEWS.items()}
 PLOTS: tuple[str, ...] = tuple(name for m in MODULES for name in m.PLOTS)
 

@@ -15,7 +15,7 @@ from app.figures import task as ft
 from app.figures.common import fmt
 from app.ui.banner import Banner, Span
 from app.ui.ellipsoid import Ellipsoid
-from app.ui.task_scene import IgmGhosts, TargetGizmo, WorkspaceBoundary
+from app.ui.task_scene import IgmGhosts, TargetGizmo, WallSlab, WorkspaceBoundary
 from app.ui.views.base import PanelView, PlotView, View, ViewContext
 from app.ui.views.core import ArmView
 
@@ -41,7 +41,8 @@ class TaskArmView(ArmView):
     dashed path), the ghost the arm at q*(t); the velocity ellipsoid rides on the tip and the
     singularity banner shows while the replayed time is inside a warning of the run — both
     sent in the same frame as the arm's pose (timeline.Replay's `extra`). Still parts: the
-    workspace's boundary, the IGM's solutions for B as labelled ghost arms, and — when the lesson
+    workspace's boundary, the IGM's solutions for B as labelled ghost arms, the wall of an impedance
+    run, and — when the lesson
     has the sliders target_y, target_z — B as a handle to drag, which moves them."""
 
     def __init__(self, ctx: ViewContext):
@@ -54,12 +55,14 @@ class TaskArmView(ArmView):
         self._a: Analysis | None = None
         self.boundary = WorkspaceBoundary(ctx.client.scene, robot)
         self.ghosts = IgmGhosts(ctx.client.scene, robot)
+        self.wall = WallSlab(ctx.client.scene)
         self.gizmo = TargetGizmo.for_lesson(ctx.client.scene, robot, ctx.lesson, ctx.set_values)
 
     def linear(self, a: Analysis) -> None:
         B = np.asarray(a.exp.x_to, float)
         R = None if a.exp.orientation is None else _rotation(a.exp.orientation)
         self.ghosts.show(B, a.exp.aspect, R, matches=matches)
+        self.wall.show(a.design.wall)
         if self.gizmo is not None:
             self.gizmo.place(B)
 
@@ -86,6 +89,7 @@ class TaskArmView(ArmView):
         self.ellipsoid.remove()
         self.boundary.remove()
         self.ghosts.remove()
+        self.wall.remove()
         if self.gizmo is not None:
             self.gizmo.remove()
         super().remove()
