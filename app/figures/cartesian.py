@@ -41,8 +41,8 @@ def scheme_compare_spec(runs: list[tuple], duration: float) -> dict:
             notes.append(_note(f"{name}: UNSTABLE", y=0.98 - 0.06 * len(notes)))
     shapes = [{"type": "line", "xref": "x2 domain", "yref": "y2", "x0": 0, "x1": 1, "y0": 1, "y1": 1,
                "line": {"color": RED, "width": 1.2, "dash": "dot"}}]
-    layout = {"title": "The schemes on the same path: the tip's error, the joint speeds",
-              **_two_rows("|x* − x| [mm]", "|q̇| / limit, worst joint", duration, rangemode="tozero"),
+    layout = {"title": "Schemes on one path: tip error, joint speed / limit",
+              **_two_rows("|x* − x| [mm]", "|q̇| / limit", duration, rangemode="tozero"),
               "shapes": shapes, "annotations": notes, "margin": MARGIN}
     return _spec(data, layout)
 

@@ -6,25 +6,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.experiments.registry import get
 from app.experiments.task_track import predictions as pr
-from app.lessons import load_lessons
-from app.page.exercises import evaluate
-
-LESSONS = load_lessons()
-TASK = get("task-track")
+from exercise_probe import states, values_for
 
 
 def run(lesson_id: str, k: int | None = None, **changes):
     """(analysis, simulation, exercise states) at the initial values, exercise k's given, changes."""
-    lesson = LESSONS[lesson_id]
-    values = lesson.initial_values()
-    if k is not None:
-        values.update(dict(lesson.exercises[k].given))
-    values.update(changes)
-    a = TASK.analyse(TASK.from_lesson(lesson, values))
-    s = TASK.simulation(a)
-    return a, s, evaluate(lesson, a, s, TASK.values_of(a))
+    return states(lesson_id, values_for(lesson_id, k, **changes))
 
 
 def _step(x: float, step: float) -> float:
