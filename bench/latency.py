@@ -85,13 +85,16 @@ BASELINE = "baseline: analysis, every simulation, main figures, one thread"
 
 def baseline_figures(experiment: str, a, s, lesson) -> None:
     """The main figures of a page, drawn directly: joint-step's step response, root loci, Bode
-    and readout; joint-track's tracking error, parts of ξ₂ and table (their computations cold)."""
+    and readout; joint-track's tracking error, parts of ξ₂ and table (their computations cold);
+    nothing more for the other experiments (their simulations, variants included, are the work)."""
     if experiment == "joint-step":
         for fig in (figures.step_response_spec(plots.step_plot(a, s)),
                     figures.root_locus_spec(plots.locus_plot(a, "Kp")),
                     figures.root_locus_spec(plots.locus_plot(a, "Kd")), figures.bode_spec(a.bode, a.stable)):
             figures.to_json(fig)
         figures.readout(plots.readout(a, s))
+        return
+    if experiment != "joint-track":     # e.g. task-track: its views' variants are run above, no cold parts
         return
     from app.experiments.joint_track import parts
     from app.figures import tracking as ft

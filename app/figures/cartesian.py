@@ -58,7 +58,7 @@ def tip_step_spec(runs: list[tuple], duration: float, step_mm: float) -> dict:
                                color=COLORS[i % len(COLORS)]))
     shapes = [{"type": "line", "xref": "x domain", "yref": "y", "x0": 0, "x1": 1, "y0": 1, "y1": 1,
                "line": {"color": GREY, "width": 1, "dash": "dot"}}]
-    layout = {"title": f"Transpose-Jacobian scheme: the tip's response to a {fmt(step_mm)} mm step, two poses",
+    layout = {"title": f"Transpose scheme: a {fmt(step_mm)} mm step of x*, two poses",
               "xaxis": _axis("t [s]", range=[0, duration]), "yaxis": _axis("displacement / step", rangemode="tozero"),
               "shapes": shapes, "annotations": notes, "margin": MARGIN}
     return _spec(data, layout)
@@ -75,7 +75,7 @@ def inertia_spec(t, sigma, exact, damped, damping: float, threshold: float, dura
                "line": {"color": RED, "width": 1.2, "dash": "dot"}}]
     notes = [_note(f"warning below σ_min = {fmt(threshold)} {unit}", y=0.62, color=RED)]
     layout = {"title": "Near a singularity the tip's inertia M(q) grows without bound",
-              **_two_rows(f"σ_min [{unit}]", "λ_max [kg]", duration, type="log"),
+              **_two_rows(f"σ_min [{unit}]", "λ_max [kg]", duration, type="log", dtick=1),
               "shapes": shapes, "annotations": notes, "margin": MARGIN}
     return _spec(data, layout)
 

@@ -15,6 +15,8 @@ A model of the arm that differs from the robot (the wrong link length of course 
 """
 from __future__ import annotations
 
+import functools
+
 import math
 from dataclasses import dataclass, replace
 
@@ -72,16 +74,21 @@ class Planar2RGeometry:
     def shoulder(self) -> np.ndarray:
         return self.base
 
-    @property
+    @functools.cached_property
     def e2(self) -> np.ndarray:
         return np.cross(self.axis, self.e1)
+
+    @functools.cached_property
+    def E(self) -> np.ndarray:
+        """[e1ᵀ; e2ᵀ]: world vectors → their in-plane coordinates."""
+        return np.vstack([self.e1, self.e2])
 
     # the rows of J the arm can move: the in-plane translation (for planar2r ẏ, ż)
     task = "in-plane translation (the rows e1·v, e2·v of J; planar2r: y, z)"
 
     def task_jacobian(self, J: np.ndarray) -> np.ndarray:
         """The 2 × 2 in-plane translational rows [e1ᵀ; e2ᵀ] J_v of the 6 × 2 J."""
-        return np.vstack([self.e1, self.e2]) @ J[:3]
+        return self.E @ J[:3]
 
     translational_jacobian = task_jacobian
 

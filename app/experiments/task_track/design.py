@@ -19,6 +19,7 @@ Conventions:
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -122,6 +123,22 @@ def _same_aspect(robot, q, aspect: str, which: str, name, path: CartesianPath) -
                         ASPECT, s, s * path.T_move, path.A if s == 0 else path.B)
 
 
+def planned(robot, l1_error: float, path: CartesianPath, aspect: str, R, dt: float, seed) -> Plan:
+    """plan() on the controller's model, kept for the requests that share it (a slider of the
+    gains, the wall or the scheme moves nothing it depends on; a page's variants share it too)."""
+    tup = lambda a: None if a is None else tuple(np.asarray(a, float).ravel().tolist())  # noqa: E731
+    return _planned(robot, l1_error, path.kind, tup(path.A), tup(path.B), float(path.T_move), tup(path.w), aspect,
+                    tup(R), float(dt), tup(seed))
+
+
+@functools.lru_cache(maxsize=32)
+def _planned(robot, l1_error, kind, A, B, T_move, w, aspect, R, dt, seed) -> Plan:
+    path = CartesianPath(kind, np.array(A), np.array(B), T_move, None if w is None else np.array(w))
+    rotation = None if R is None else np.array(R).reshape(3, 3)
+    return plan(path, controller_robot(robot, l1_error), aspect, rotation, dt,
+                seed=None if seed is None else np.array(seed))
+
+
 def resolve(exp: TaskTrack) -> tuple[TaskTrack, Design]:
     """Every default filled and checked, the path planned on the controller's model (ParamError,
     PlanError for a path the elementary controller cannot follow)."""
@@ -154,7 +171,7 @@ def resolve(exp: TaskTrack) -> tuple[TaskTrack, Design]:
     for q, which, name in ((q_from, "BEGIN", exp.x_from), (q_to, "END", exp.x_to)):
         if q is not None:
             _same_aspect(robot, q, aspect, which, name, path)
-    reference = plan(path, controller_robot(robot, float(exp.l1_error)), aspect, R, exp.dt, seed=q_from)
+    reference = planned(robot, float(exp.l1_error), path, aspect, R, exp.dt, q_from)
     law = exp.joint_law if exp.scheme == "igm" else "pd"      # inverse-jacobian's joint loops are PDs
     joints = JointTrack(robot=robot, controller=law, mode=exp.mode, q_from=tuple(reference.q[0]),
                         q_to=tuple(reference.q[-1]), duration=exp.duration, Kp=exp.Kp, Kd=exp.Kd, Ki=exp.Ki,
