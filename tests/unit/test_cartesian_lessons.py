@@ -168,3 +168,23 @@ def test_impedance_text_stiff_against_stiff_bounces_and_a_fast_approach_hits_har
     fast = run("impedance-wall", T_move=0.5)[1].metrics["contact_force"]["peak"]
     assert fast > soft["contact_force"]["peak"]
     assert soft["contact_force"]["final"] == pytest.approx(soft["contact_force"]["predicted"], rel=1e-3)
+
+
+def test_feedback_text_inverse_blows_the_joint_speeds_up_near_the_reach():
+    """'The forearm turns at 2.6 rad/s, against 0.15 on the chord, the tip only 1.6 times faster;
+    near T_move = 0.8 s joint 1 reaches its motor's no-load speed'; the transpose scheme's joints
+    stay slower."""
+    a, line, _ = run("task-feedback", scheme="inverse-jacobian", path="line")
+    _, circle, _ = run("task-feedback", scheme="inverse-jacobian", path="circle")
+    q2 = [s.metrics["peak_joint_speed"]["simulated"][1] for s in (line, circle)]
+    assert q2[0] == pytest.approx(0.15, abs=0.01) and q2[1] == pytest.approx(2.6, abs=0.05)
+    lengths = [run("task-feedback", path=p)[0].design.path.length for p in ("line", "circle")]
+    assert lengths[1] / lengths[0] == pytest.approx(1.6, abs=0.05)
+    ratio = lambda s: max(np.array(s.metrics["peak_joint_speed"]["simulated"]) / a.limit)  # noqa: E731
+    fast = run("task-feedback", scheme="inverse-jacobian", path="circle", T_move=0.8)[1]
+    assert ratio(fast) == pytest.approx(1.0, abs=0.05)
+    for T in (1.5, 0.8):
+        inverse = run("task-feedback", scheme="inverse-jacobian", path="circle", T_move=T)[1]
+        transpose = run("task-feedback", scheme="transpose-jacobian", path="circle", T_move=T)[1]
+        assert ratio(transpose) < 0.8 * ratio(inverse)
+        assert transpose.metrics["max_path_error"] > 5 * inverse.metrics["max_path_error"]

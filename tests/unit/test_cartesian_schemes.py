@@ -340,3 +340,21 @@ def test_cli_refuses_what_the_scheme_does_not_take(capsys, argv, words):
     assert code == 2 and out == ""
     for w in words:
         assert w in err
+
+
+def test_puma_schemes_hold_the_orientation_and_track_a_short_line():
+    """The PUMA 560 (6-D task: position and the held orientation) from qn's tip 6.7 cm along a line:
+    Cartesian feedback linearization tracks to 0.1 mm and 1 mrad; the transpose scheme ends at B
+    with the orientation held (ĝ exact; its Coulomb friction off, so that the rest is exact)."""
+    from app.experiments.task_track import load, resolve, run_job
+
+    A = "0.59630315,-0.15005,0.65747573"
+    for scheme, tol_path in (("cartesian-fl", 1e-4), ("transpose-jacobian", None)):
+        exp = load("puma560", x_from=tuple(float(v) for v in A.split(",")), x_to=(0.55, -0.12, 0.62),
+                   orientation="qn", scheme=scheme, mode="torque", duration=3.0, T_move=1.0, coulomb=0.0)
+        exp, d = resolve(exp)
+        _, m, _ = run_job(exp, d)
+        assert m["stable"]
+        if tol_path is not None:
+            assert m["max_path_error"] < tol_path and m["max_orientation_error"] < 1e-3
+        assert m["final_error"] < 1e-4

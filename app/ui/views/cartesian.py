@@ -56,7 +56,8 @@ class SchemeCompareView(PlotView):
             sim = s if own else variants.simulation_of(a, exp)
             err = np.linalg.norm(sim.x_ref - sim.x, axis=1)
             ratio = np.max(np.abs(sim.result.qd) / a.limit, axis=1)
-            runs.append((run_name(exp), sim.t, err, ratio, bool(sim.metrics["stable"]), own))
+            name = f"{run_name(exp)} · {fmt(sim.us_per_step, 2)} µs/step"
+            runs.append((name, sim.t, err, ratio, bool(sim.metrics["stable"]), own))
         self.show(fc.scheme_compare_spec(runs, float(s.t[-1]) if len(s.t) else a.exp.duration))
 
 
