@@ -358,3 +358,16 @@ def test_puma_schemes_hold_the_orientation_and_track_a_short_line():
         if tol_path is not None:
             assert m["max_path_error"] < tol_path and m["max_orientation_error"] < 1e-3
         assert m["final_error"] < 1e-4
+
+
+def test_step_costs_measures_every_scheme_it_is_given():
+    """cost.step_costs: one finite, positive µs figure per scheme, the laws built as the page's
+    runs build them (no assertion on speed: that is bench/cartesian.py's)."""
+    from app.experiments.task_track import load, resolve
+    from app.experiments.task_track.cost import step_costs
+
+    exp, _ = resolve(load("planar2r", x_from="home", x_to=(0.0, 0.2, 1.2), scheme="transpose-jacobian",
+                          mode="torque", duration=2.0))
+    costs = step_costs(exp, ["inverse-jacobian", "transpose-jacobian", "cartesian-fl", "impedance"], calls=5, rounds=1)
+    assert set(costs) == {"inverse-jacobian", "transpose-jacobian", "cartesian-fl", "impedance"}
+    assert all(0 < v < 1e5 for v in costs.values())

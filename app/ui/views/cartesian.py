@@ -12,6 +12,7 @@ import numpy as np
 
 from app.experiments.task_track import Analysis, Simulation, resolve
 from app.experiments.task_track import predictions as pr
+from app.experiments.task_track.cost import step_costs
 from app.experiments.task_track.simulate import tip
 from app.figures import cartesian as fc
 from app.figures.common import fmt, message_spec
@@ -38,7 +39,8 @@ def run_name(exp) -> str:
 
 
 class SchemeCompareView(PlotView):
-    """Every scheme of the lesson's `scheme` choice on the page's path and values."""
+    """Every scheme of the lesson's `scheme` choice on the page's path and values; each law's cost
+    per control step measured side by side in this process (cost.step_costs) in the legend."""
 
     title = "Schemes compared"
     time_axes = ("x", "x2")
@@ -50,13 +52,18 @@ class SchemeCompareView(PlotView):
     def variants(self, a: Analysis) -> list:
         return [variants.variant(a, scheme=c) for c in self.schemes if c != a.exp.scheme]
 
+    def linear(self, a: Analysis) -> None:
+        self.costs = step_costs(a.exp, [c for c in self.schemes if c != "igm"])
+
     def simulated(self, a: Analysis, s: Simulation) -> None:
+        costs = getattr(self, "costs", {})
         runs = []
         for (exp, _), own in [(job, False) for job in self.variants(a)] + [((a.exp, None), True)]:
             sim = s if own else variants.simulation_of(a, exp)
             err = np.linalg.norm(sim.x_ref - sim.x, axis=1)
             ratio = np.max(np.abs(sim.result.qd) / a.limit, axis=1)
-            name = f"{run_name(exp)} · {fmt(sim.us_per_step, 2)} µs/step"
+            cost = costs.get(exp.scheme)
+            name = run_name(exp) + ("" if cost is None else f" · {fmt(cost, 2)} µs/step")
             runs.append((name, sim.t, err, ratio, bool(sim.metrics["stable"]), own))
         self.show(fc.scheme_compare_spec(runs, float(s.t[-1]) if len(s.t) else a.exp.duration))
 
