@@ -168,7 +168,7 @@ class CartesianReadoutView(PanelView):
         lines.append(f"{status}Simulated: max |x* − x| = {1000 * m['max_path_error']:.2f} mm, at the end "
                      f"{1000 * m['final_error']:.2f} mm; peak |q̇| / limit per joint: {speeds} rad/s; drive "
                      f"saturated: {'yes' if m['saturated'] else 'no'}; least σ_min {fmt(m['min_sigma'])} "
-                     f"{sigma_unit(exp.robot)}; the law's cost {fmt(s.us_per_step)} µs per control step.")
+                     f"{sigma_unit(exp.robot)}; the law took {fmt(s.us_per_step)} µs per control step in this run.")
         if exp.scheme == "transpose-jacobian":
             lines.append(f"The lag K_dx v_peak / K_px = {1000 * pr.lag(exp, a.design):.2f} mm against the run's "
                          f"largest error {1000 * m['max_path_error']:.2f} mm.")
