@@ -10,7 +10,7 @@ positive motion).
 
 Integration: the simulator's step is explicit for this force. With a tip of effective mass m
 against K_e the contact oscillates at √(K_e/m); the step h must resolve it (h √(K_e/m) ≪ 2):
-`resolved(h, m)` says whether it does.
+`resolved(h, m)` says whether it does (below 0.5; task-track refuses a wall that is not).
 """
 from __future__ import annotations
 

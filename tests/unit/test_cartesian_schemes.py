@@ -371,3 +371,14 @@ def test_step_costs_measures_every_scheme_it_is_given():
     costs = step_costs(exp, ["inverse-jacobian", "transpose-jacobian", "cartesian-fl", "impedance"], calls=5, rounds=1)
     assert set(costs) == {"inverse-jacobian", "transpose-jacobian", "cartesian-fl", "impedance"}
     assert all(0 < v < 1e5 for v in costs.values())
+
+
+def test_a_wall_too_stiff_for_the_step_is_refused_with_the_reason():
+    """h √(K_e/m) ≥ 0.5 against the tip's lightest inertia at A: refused, naming the period."""
+    from app.experiments.task_track import load, resolve
+    from app.params import ParamError
+
+    kw = dict(x_from="home", x_to=(0.0, 0.2, 1.2), scheme="impedance", mode="torque", stiffness=1e5)
+    resolve(load("planar2r", **kw))                                   # 1 ms resolves it
+    with pytest.raises(ParamError, match=r"too stiff for dt = 0.004 s.*period of"):
+        resolve(load("planar2r", dt=0.004, period=0.004, **kw))

@@ -79,7 +79,23 @@ def resolve_feedback(exp: TaskTrack, q_start: np.ndarray) -> TaskTrack:
     if exp.scheme == "impedance":
         length = float(np.linalg.norm(np.asarray(exp.x_to) - np.asarray(exp.x_from)))
         kw["wall"] = 0.75 * length if exp.wall is None else PARAMS["wall"].check(float(exp.wall))
+        exp = replace(exp, **kw)
+        _check_resolved(exp, q_start)
     return replace(exp, **kw)
+
+
+def _check_resolved(exp: TaskTrack, q_start) -> None:
+    """Refuse a wall too stiff for the step: the lightest direction of the tip's inertia at A
+    against K_e must oscillate slowly enough for dt (app.physics.contact.Wall.resolved)."""
+    lam = task_inertia(exp.robot.variant(), q_start)
+    k = 2 if plane(exp.robot) is not None else 3
+    mass = float(np.linalg.eigvalsh(lam[:k, :k])[0])
+    wall = wall_of(exp)
+    if not wall.resolved(exp.dt, mass):
+        period = 2 * np.pi * np.sqrt(mass / wall.stiffness)
+        raise ParamError(f"stiffness = {wall.stiffness:g} N/m is too stiff for dt = {exp.dt:g} s: against the tip's "
+                         f"lightest inertia at A ({mass:.3g} kg) the contact rings with a period of {period:.3g} s, "
+                         f"which the step cannot follow; lower the stiffness or dt")
 
 
 def wall_of(exp: TaskTrack) -> Wall | None:
