@@ -61,14 +61,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 # --- armlab serve | lessons (the web lab) ------------------------------------------------------
 def cmd_serve(args: argparse.Namespace) -> int:
-    from app.lessons import LessonError
+    from app.ui.join import code_for
     from app.ui.server import LabServer, PortInUse
 
     signal.signal(signal.SIGTERM, _interrupt)       # `kill`, a service manager: stop as on Ctrl+C
     _quiet_viser()
     try:
-        lab = LabServer().start(args.lesson, host=args.host, port=args.port)
-    except (LessonError, PortInUse) as e:
+        code = code_for(args.host, args.open, args.join_code)
+        lab = LabServer().start(args.lesson, host=args.host, port=args.port, join_code=code)
+    except ValueError as e:                           # LessonError, a malformed --join-code
+        print(f"armlab: error: {e}", file=sys.stderr)
+        return 2
+    except PortInUse as e:
         print(f"armlab: error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:                         # stopped while starting (its workers follow)
@@ -76,6 +80,10 @@ def cmd_serve(args: argparse.Namespace) -> int:
     n = len(lab.lessons)
     try:
         print(f"armlab: serving {n} lesson{'s' * (n != 1)} on {lab.url} (Ctrl+C stops)", flush=True)
+        if lab.join_code is not None:
+            print(f"  join code {lab.join_code}: give the class {_class_url(lab)}", flush=True)
+        elif args.host not in ("127.0.0.1", "::1", "localhost"):
+            print("  no join code (--open): anyone who reaches this address gets a session", flush=True)
         for le in lab.lessons.values():
             print(f"  {le.chapter:<7} {le.id:<18} {le.title}", flush=True)
     except KeyboardInterrupt:                         # stopped while it was saying so
@@ -83,6 +91,21 @@ def cmd_serve(args: argparse.Namespace) -> int:
         return 0
     lab.wait()
     return 0
+
+
+def _class_url(lab) -> str:
+    """The join URL with this machine's address on the class's network in place of 0.0.0.0."""
+    import socket
+
+    url = lab.join_url
+    if lab.host in ("0.0.0.0", "::", ""):
+        try:
+            with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+                s.connect(("192.0.2.1", 9))           # no packet is sent: the route picks the interface
+                url = url.replace("127.0.0.1", s.getsockname()[0], 1)
+        except OSError:
+            pass
+    return url
 
 
 def _quiet_viser() -> None:
@@ -124,8 +147,12 @@ def add_serve_parsers(sub) -> None:
     serve = sub.add_parser("serve", help="serve the lessons to browsers (one live session each)")
     serve.add_argument("--lesson", metavar="ID", help="the lesson a new browser opens (see `armlab lessons`)")
     serve.add_argument("--host", default="127.0.0.1",
-                       help="interface to listen on (default 127.0.0.1; 0.0.0.0 = every network, no login)")
+                       help="interface to listen on (default 127.0.0.1; 0.0.0.0 = every network: a join code is asked)")
     serve.add_argument("--port", type=int, default=8080, help="TCP port (refused if taken)")
+    serve.add_argument("--join-code", metavar="CODE",
+                       help="beyond loopback: the class's join code (default: a new one, printed)")
+    serve.add_argument("--open", action="store_true",
+                       help="beyond loopback: ask no join code (anyone who reaches the address gets a session)")
     serve.set_defaults(func=cmd_serve)
     lessons = sub.add_parser("lessons", help="list the lesson files (checked as the server would)")
     lessons.add_argument("--json", action="store_true", help="print one JSON list")

@@ -47,13 +47,16 @@ class ClientState:
 
 class LabClient:
     def __init__(self, url: str, storage: dict[str, str] | None = None, width: int = 1280, height: int = 800,
-                 timeout: float = 10.0):
+                 timeout: float = 10.0, join_code: str | None = None):
+        """join_code: sent as the cookie a browser gets once it brought the class's code
+        (app.ui.join); a server that asks one refuses the handshake without it."""
         ws_url = url.replace("http://", "ws://").replace("https://", "wss://")
+        headers = None if join_code is None else {"Cookie": f"armlab_join={join_code}"}
         self.state = ClientState(storage=dict(storage or {}))
         self._cond = threading.Condition()
         self._dctx = zstandard.ZstdDecompressor()
         self.ws = connect(ws_url, subprotocols=[f"viser-v{viser.__version__}"], max_size=None,
-                          open_timeout=timeout, compression=None)
+                          open_timeout=timeout, compression=None, additional_headers=headers)
         self._closed = False
         self._reader = threading.Thread(target=self._read, daemon=True, name="labclient-reader")
         self._reader.start()

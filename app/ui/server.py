@@ -5,7 +5,8 @@
     lab.stop()
 
 Binds 127.0.0.1 unless told otherwise (viser's default, 0.0.0.0, would serve every network
-the machine is on, without a login). The port is checked before viser starts, because viser
+the machine is on, without a login). Beyond loopback `armlab serve` asks a join code
+(app.ui.join): only a browser that brings it gets a page, a websocket, a session. The port is checked before viser starts, because viser
 silently moves to the next free port: a busy port is a PortInUse error naming it.
 """
 from __future__ import annotations
@@ -55,11 +56,18 @@ class RunningLab:
     default_lesson: str
     sims: object = None                  # app.page.pool.SimPool or None
     sessions: dict = field(default_factory=dict)
+    join_code: str | None = None         # None: no code asked (loopback, or --open)
+    gate: object = None                  # app.ui.join.JoinGate when a code is asked
 
     @property
     def url(self) -> str:
         host = "127.0.0.1" if self.host in ("0.0.0.0", "") else self.host
         return f"http://{host}:{self.port}"
+
+    @property
+    def join_url(self) -> str:
+        """The address to give the class: with the join code when one is asked."""
+        return self.url + ("" if self.join_code is None else f"/?code={self.join_code}")
 
     def stop(self) -> None:
         for s in list(self.sessions.values()):
@@ -112,7 +120,9 @@ class LabServer:
             figures.placeholder("").to_json()      # plotly's own encoder, for the first page
 
     def start(self, lesson_id: str | None = None, host: str = "127.0.0.1", port: int = 8080,
-              warm_up: bool = True) -> RunningLab:
+              warm_up: bool = True, join_code: str | None = None) -> RunningLab:
+        """join_code: the code a browser must bring (app.ui.join; None: none asked — what
+        app.ui.join.code_for gives for loopback or --open)."""
         import viser
 
         from app.ui.session import Session
@@ -137,20 +147,28 @@ class LabServer:
             self.warm_up()
         if sims is not None:
             warming.join()
+        gate = None
         try:
             check_port_free(host, port)
+            if join_code is not None:
+                from app.ui import join
+
+                gate = join.guard(port, join_code)
             server = viser.ViserServer(host=host, port=port, label="armlab", verbose=False)
         except BaseException:
             if sims is not None:
                 sims.close()
             raise
+        finally:
+            if gate is not None:              # viser is serving (or failed): its serve() holds the gate
+                join.release(port)
         bound = server.get_port()
         if port != 0 and bound != port:      # taken between the check and the bind
             server.stop()
             if sims is not None:
                 sims.close()
             raise PortInUse(errno.EADDRINUSE, f"port {port} on {host} is already in use")
-        lab = RunningLab(server, host, bound, self.lessons, lesson_id, sims=sims)
+        lab = RunningLab(server, host, bound, self.lessons, lesson_id, sims=sims, join_code=join_code, gate=gate)
         lock = threading.Lock()
         gone: set[int] = set()
 
