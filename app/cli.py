@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import signal
 import sys
 
@@ -62,9 +63,9 @@ def build_parser() -> argparse.ArgumentParser:
 # --- armlab serve | lessons (the web lab) ------------------------------------------------------
 def cmd_serve(args: argparse.Namespace) -> int:
     from app.ui.join import code_for
-    from app.ui.server import LabServer, PortInUse
+    from app.ui.server import LabServer, PortInUse, Terminate
 
-    signal.signal(signal.SIGTERM, _interrupt)       # `kill`, a service manager: stop as on Ctrl+C
+    signal.signal(signal.SIGTERM, _terminate(Terminate))   # `kill`, a service manager: drain, then stop
     _quiet_viser()
     try:
         code = code_for(args.host, args.open, args.join_code)
@@ -89,7 +90,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:                         # stopped while it was saying so
         lab.stop()
         return 0
-    lab.wait()
+    lab.wait(grace=args.grace, say=lambda text: print(text, flush=True))
     return 0
 
 
@@ -116,8 +117,10 @@ def _quiet_viser() -> None:
     rich.get_console().quiet = True
 
 
-def _interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
+def _terminate(exc):
+    def handler(signum, frame) -> None:
+        raise exc
+    return handler
 
 
 def cmd_lessons(args: argparse.Namespace) -> int:
@@ -149,10 +152,14 @@ def add_serve_parsers(sub) -> None:
     serve.add_argument("--host", default="127.0.0.1",
                        help="interface to listen on (default 127.0.0.1; 0.0.0.0 = every network: a join code is asked)")
     serve.add_argument("--port", type=int, default=8080, help="TCP port (refused if taken)")
-    serve.add_argument("--join-code", metavar="CODE",
-                       help="beyond loopback: the class's join code (default: a new one, printed)")
+    serve.add_argument("--join-code", metavar="CODE", default=os.environ.get("ARMLAB_JOIN_CODE"),
+                       help="beyond loopback: the class's join code (default: $ARMLAB_JOIN_CODE, else a new one, "
+                            "printed; replicas behind one proxy share one)")
     serve.add_argument("--open", action="store_true",
                        help="beyond loopback: ask no join code (anyone who reaches the address gets a session)")
+    serve.add_argument("--grace", type=float, default=25.0, metavar="SECONDS",
+                       help="on SIGTERM: take no new students and let the connected ones finish for up to this "
+                            "long (default 25; Ctrl+C stops at once)")
     serve.set_defaults(func=cmd_serve)
     lessons = sub.add_parser("lessons", help="list the lesson files (checked as the server would)")
     lessons.add_argument("--json", action="store_true", help="print one JSON list")

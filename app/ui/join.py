@@ -6,17 +6,13 @@ and is sent on to the lab; one without it gets only that small page: no viser pa
 websocket, so no session, no simulation, no CPU. A websocket handshake without the cookie (or
 with a wrong one) is refused with 403 before viser sees it.
 
-viser has no hook for its HTTP requests or its handshake, so the gate sits one level down: every
-`websockets.asyncio.server.serve` call (the one viser makes when it starts) gets its
-`process_request` wrapped, and a gate registered for the port being served decides. Ports
-without a gate (loopback, `--open`) are served exactly as before.
+The gate is asked by app.ui.gate, which sits in front of viser's HTTP handler and handshake.
 """
 from __future__ import annotations
 
 import hmac
 import http
 import secrets
-import threading
 from http.cookies import SimpleCookie
 from urllib.parse import parse_qs, urlsplit
 
@@ -97,49 +93,3 @@ maxlength=32 required></label> <button>Join</button></form></body></html>"""
     headers = Headers({"Content-Type": "text/html; charset=utf-8", "Content-Length": str(len(data)),
                        "Cache-Control": "no-store"})
     return Response(http.HTTPStatus.OK, "OK", headers, data)
-
-
-_GATES: dict[int, JoinGate] = {}
-_lock = threading.Lock()
-
-
-def guard(port: int, code: str) -> JoinGate:
-    """Gate the server about to start on `port` (install the wrapper on first use)."""
-    _install()
-    gate = JoinGate(code)
-    with _lock:
-        _GATES[port] = gate
-    return gate
-
-
-def release(port: int) -> None:
-    with _lock:
-        _GATES.pop(port, None)
-
-
-def gate_of(port: int) -> JoinGate | None:
-    with _lock:
-        return _GATES.get(port)
-
-
-def _install() -> None:
-    import websockets.asyncio.server as wss
-
-    if getattr(wss.serve, "_armlab_join", False):
-        return
-    original = wss.serve
-
-    def serve(handler, host=None, port=None, *args, process_request=None, **kwargs):
-        gate = gate_of(port) if port is not None else None
-        if gate is not None:
-            inner = process_request
-
-            def process_request(connection, request):           # noqa: F811 (the gated one)
-                decided = gate.decide(connection, request)
-                if decided is not None:
-                    return decided
-                return inner(connection, request) if inner is not None else None
-        return original(handler, host, port, *args, process_request=process_request, **kwargs)
-
-    serve._armlab_join = True
-    wss.serve = serve

@@ -26,6 +26,10 @@ class PortInUse(OSError):
     """The requested port is taken (by another server, or another armlab)."""
 
 
+class Terminate(KeyboardInterrupt):
+    """SIGTERM (a service manager, Kubernetes): drain, then stop — where Ctrl+C stops at once."""
+
+
 def check_port_free(host: str, port: int) -> None:
     """Raise PortInUse if nothing could listen on (host, port) right now. Port 0 is always
     free (the system picks one)."""
@@ -57,7 +61,7 @@ class RunningLab:
     sims: object = None                  # app.page.pool.SimPool or None
     sessions: dict = field(default_factory=dict)
     join_code: str | None = None         # None: no code asked (loopback, or --open)
-    gate: object = None                  # app.ui.join.JoinGate when a code is asked
+    gate: object = None                  # app.ui.gate.PortGate: health, draining, the join code
 
     @property
     def url(self) -> str:
@@ -77,11 +81,31 @@ class RunningLab:
         if self.sims is not None:
             self.sims.close()
 
-    def wait(self) -> None:
-        """Serve until Ctrl+C."""
+    def drain(self, grace: float) -> int:
+        """Stop taking students (a new websocket and /healthz answer 503) and wait up to `grace`
+        seconds for the connected ones to leave; how many were still connected."""
+        self.gate.draining = True
+        deadline = time.monotonic() + grace
+        while self.sessions and time.monotonic() < deadline:
+            time.sleep(0.1)
+        return len(self.sessions)
+
+    def wait(self, grace: float = 0.0, say=lambda text: None) -> None:
+        """Serve until Ctrl+C (stop at once) or Terminate (drain for up to `grace` s, then stop;
+        a second signal stops at once). say: where the drain is reported."""
         try:
             while True:
                 time.sleep(3600)
+        except Terminate:
+            n = len(self.sessions)
+            if n and grace > 0:
+                say(f"armlab: stopping: no new students; waiting up to {grace:g} s for {n} connected")
+                try:
+                    left = self.drain(grace)
+                    say(f"armlab: {left} student(s) still connected at the end of the grace period" if left
+                        else "armlab: every student has left")
+                except KeyboardInterrupt:
+                    pass
         except KeyboardInterrupt:
             pass
         finally:
@@ -147,28 +171,28 @@ class LabServer:
             self.warm_up()
         if sims is not None:
             warming.join()
-        gate = None
+        from app.ui import gate as http_gate
+        from app.ui.join import JoinGate
+
+        front = http_gate.PortGate(None if join_code is None else JoinGate(join_code))
         try:
             check_port_free(host, port)
-            if join_code is not None:
-                from app.ui import join
-
-                gate = join.guard(port, join_code)
+            http_gate.guard(port, front)
             server = viser.ViserServer(host=host, port=port, label="armlab", verbose=False)
         except BaseException:
             if sims is not None:
                 sims.close()
             raise
         finally:
-            if gate is not None:              # viser is serving (or failed): its serve() holds the gate
-                join.release(port)
+            http_gate.release(port)           # viser is serving (or failed): its serve() holds the gate
         bound = server.get_port()
         if port != 0 and bound != port:      # taken between the check and the bind
             server.stop()
             if sims is not None:
                 sims.close()
             raise PortInUse(errno.EADDRINUSE, f"port {port} on {host} is already in use")
-        lab = RunningLab(server, host, bound, self.lessons, lesson_id, sims=sims, join_code=join_code, gate=gate)
+        lab = RunningLab(server, host, bound, self.lessons, lesson_id, sims=sims, join_code=join_code, gate=front)
+        front.students = lambda: len(lab.sessions)
         lock = threading.Lock()
         gone: set[int] = set()
 

@@ -56,12 +56,12 @@ def test_the_code_in_the_url_gives_the_cookie_then_the_lab(gated):
 
 
 def test_a_websocket_without_the_code_is_refused_and_costs_no_session(gated):
-    before = gated.gate.refused
+    before = gated.gate.join.refused
     for code in (None, "WRONG1"):
         with pytest.raises(InvalidStatus) as e:
             LabClient(gated.url, join_code=code)
         assert e.value.response.status_code == 403
-    assert gated.gate.refused == before + 2
+    assert gated.gate.join.refused == before + 2
     time.sleep(0.3)
     assert not gated.sessions
 
