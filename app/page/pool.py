@@ -24,6 +24,9 @@ log = logging.getLogger("armlab.ui")
 
 def _init(parent: int) -> None:
     import app.page.variants  # noqa: F401  (the imports, before the first job)
+    from app.memory import limit_arenas
+
+    limit_arenas()                             # as the server: app/memory.py
 
     threading.Thread(target=_watch_parent, args=(parent,), name="armlab-watch-parent", daemon=True).start()
 

@@ -62,6 +62,7 @@ class RunningLab:
     sessions: dict = field(default_factory=dict)
     join_code: str | None = None         # None: no code asked (loopback, or --open)
     gate: object = None                  # app.ui.gate.PortGate: health, draining, the join code
+    trimmer: object = None               # app.memory.Trimmer: memory back after students leave
 
     @property
     def url(self) -> str:
@@ -74,6 +75,8 @@ class RunningLab:
         return self.url + ("" if self.join_code is None else f"/?code={self.join_code}")
 
     def stop(self) -> None:
+        if self.trimmer is not None:
+            self.trimmer.cancel()
         for s in list(self.sessions.values()):
             s.close()
         self.sessions.clear()
@@ -119,7 +122,9 @@ class LabServer:
         """sim_processes: worker processes for the simulations (None: pool.default_processes();
         0: simulate in the sessions' own threads)."""
         from app.page.pool import default_processes
+        from app.memory import limit_arenas
 
+        limit_arenas()                         # before the server's threads: see app/memory.py
         self.lessons_dir = Path(lessons_dir)
         self.lessons = load_lessons(self.lessons_dir)
         self.sim_processes = default_processes() if sim_processes is None else sim_processes
@@ -149,6 +154,7 @@ class LabServer:
         app.ui.join.code_for gives for loopback or --open)."""
         import viser
 
+        from app.memory import Trimmer
         from app.ui.session import Session
 
         if lesson_id is None:
@@ -192,6 +198,7 @@ class LabServer:
                 sims.close()
             raise PortInUse(errno.EADDRINUSE, f"port {port} on {host} is already in use")
         lab = RunningLab(server, host, bound, self.lessons, lesson_id, sims=sims, join_code=join_code, gate=front)
+        trimmer = lab.trimmer = Trimmer()
         front.students = lambda: len(lab.sessions)
         lock = threading.Lock()
         gone: set[int] = set()
@@ -213,5 +220,6 @@ class LabServer:
                     gone.add(client.client_id)
             if session is not None:
                 session.close()
+                trimmer.soon()                 # what the student left, back to the system
 
         return lab
