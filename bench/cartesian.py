@@ -32,6 +32,7 @@ import pinocchio as pin
 from app.control.cartesian import TaskFrame
 from app.experiments.joint_track.laws import make_law as joint_law
 from app.experiments.task_track import load, resolve, simulate
+from app.experiments.task_track.cost import mid_motion_sample
 from app.experiments.task_track.feedback import make_law, plane
 from app.experiments.task_track.model import controller_robot
 from app.physics.law import ControlSample
@@ -83,13 +84,7 @@ def routines(robot, q, qd) -> dict[str, float]:
 
 def sample(design) -> ControlSample:
     """A torque-mode sample at T_MID: q*, q̇*, q̈* of the plan, the arm 1 mrad behind, 10 % slow."""
-    n = design.plan.q.shape[1]
-    s = ControlSample("torque", np.ones(n))
-    s.t, s.k = T_MID, int(round(T_MID / 1e-3))
-    s.q_ref, s.qd_ref, s.qdd_ref = (np.array(x, float) for x in design.plan.sample(T_MID))
-    s.q, s.qd = s.q_ref - 1e-3, s.qd_ref * 0.9
-    s.y, s.y_dot, s.y_ref, s.y_ref_dot, s.y_ref_ddot = s.q, s.qd, s.q_ref, s.qd_ref, s.qdd_ref
-    return s
+    return mid_motion_sample(design, T_MID)
 
 
 def law_step(exp, design) -> float:

@@ -18,7 +18,7 @@ from app.physics.law import ControlSample
 CALLS, ROUNDS = 100, 3
 
 
-def _sample(design, t: float) -> ControlSample:
+def mid_motion_sample(design, t: float) -> ControlSample:
     """A torque-mode sample at t of q*(t), the arm 1 mrad behind and 10 % slow."""
     n = design.plan.q.shape[1]
     s = ControlSample("torque", np.ones(n))
@@ -37,7 +37,7 @@ def step_costs(exp, schemes, calls: int = CALLS, rounds: int = ROUNDS) -> dict[s
         e, d = resolve(dataclasses.replace(exp, scheme=scheme))
         law = make_law(e, d, controller_robot(e.robot, float(e.l1_error)))
         law.reset(e.robot.nq)
-        laws[scheme] = (law, _sample(d, 0.5 * e.T_move))
+        laws[scheme] = (law, mid_motion_sample(d, 0.5 * e.T_move))
     best = {scheme: np.inf for scheme in laws}
     for _ in range(rounds):
         for scheme, (law, s) in laws.items():
