@@ -89,9 +89,14 @@ class RunningLab:
         seconds for the connected ones to leave; how many were still connected."""
         self.gate.draining = True
         deadline = time.monotonic() + grace
-        while self.sessions and time.monotonic() < deadline:
+        while self.connected() and time.monotonic() < deadline:
             time.sleep(0.1)
-        return len(self.sessions)
+        return self.connected()
+
+    def connected(self) -> int:
+        """Students whose websocket is still open (viser forgets a client as soon as its socket
+        closes; its session may take a moment longer to be closed)."""
+        return len(set(self.sessions) & set(self.server.get_clients()))
 
     def wait(self, grace: float = 0.0, say=lambda text: None) -> None:
         """Serve until Ctrl+C (stop at once) or Terminate (drain for up to `grace` s, then stop;
@@ -100,7 +105,7 @@ class RunningLab:
             while True:
                 time.sleep(3600)
         except Terminate:
-            n = len(self.sessions)
+            n = self.connected()
             if n and grace > 0:
                 say(f"armlab: stopping: no new students; waiting up to {grace:g} s for {n} connected")
                 try:

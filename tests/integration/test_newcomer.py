@@ -118,7 +118,7 @@ def test_serve_command_as_written_with_the_system_python(clone):
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGTERM)
         try:
-            proc.wait(20)
+            proc.wait(40)                      # SIGTERM drains: up to --grace (25 s) for a student still on
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
     rest = proc.stdout.read()
