@@ -38,9 +38,9 @@ from app.experiments.task_track.model import controller_robot
 from app.physics.law import ControlSample
 
 sys.path.insert(0, str(Path(__file__).parent))
+from laws import per_call  # noqa: E402  (bench/laws.py: µs per call)
 from sim import bare_loop  # noqa: E402  (bench/sim.py: the bare pinocchio loop)
 
-CALLS = 2000
 T_MID = 0.5                               # s: the sample of the law steps, mid-motion (T_move = 1 s)
 QN_TIP = (0.59630315, -0.15005, 0.65747573)   # the PUMA's tip at qn (robot.ee_position(qn))
 CASES = {
@@ -50,14 +50,6 @@ CASES = {
 SCHEMES = (("igm", "igm (pd)", {}), ("inverse-jacobian", "inverse-jacobian", {}),
            ("transpose-jacobian", "transpose-jacobian", {}), ("cartesian-fl", "cartesian-fl, every 1", {}),
            ("cartesian-fl", "cartesian-fl, every 10", {"model_period": 0.01}), ("impedance", "impedance", {}))
-
-
-def per_call(f, calls: int = CALLS) -> float:
-    f()
-    t0 = time.perf_counter()
-    for _ in range(calls):
-        f()
-    return (time.perf_counter() - t0) / calls * 1e6
 
 
 def request(name: str, scheme: str, **kw):

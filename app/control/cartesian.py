@@ -128,10 +128,6 @@ class _CartesianLaw(SampleController):
         raise NotImplementedError
 
 
-def _task_vector(name: str, value, m: int) -> np.ndarray:
-    return joint_vector(name, value, m)
-
-
 class InverseJacobian(_CartesianLaw):
     """The joint loops on δq = J⁺_λ e_x: τ = K_p δq + K_d J⁺_λ ė (+ ĝ), K_p, K_d per joint."""
 
@@ -150,7 +146,7 @@ class TransposeJacobian(_CartesianLaw):
 
     def __init__(self, period, frame, reference, model, Kp_x, Kd_x, gravity_comp=True):
         super().__init__(period, frame, reference, model, gravity_comp)
-        self.Kp_x, self.Kd_x = _task_vector("Kp_x", Kp_x, frame.m), _task_vector("Kd_x", Kd_x, frame.m)
+        self.Kp_x, self.Kd_x = joint_vector("Kp_x", Kp_x, frame.m), joint_vector("Kd_x", Kd_x, frame.m)
 
     def torque(self, s, J, e, e_dot, xd, xdd_ref):
         return J.T @ (self.Kp_x * e - self.Kd_x * xd)
@@ -162,7 +158,7 @@ class Impedance(_CartesianLaw):
 
     def __init__(self, period, frame, reference, model, Kp_x, Kd_x, gravity_comp=True):
         super().__init__(period, frame, reference, model, gravity_comp)
-        self.Kp_x, self.Kd_x = _task_vector("Kp_x", Kp_x, frame.m), _task_vector("Kd_x", Kd_x, frame.m)
+        self.Kp_x, self.Kd_x = joint_vector("Kp_x", Kp_x, frame.m), joint_vector("Kd_x", Kd_x, frame.m)
 
     def torque(self, s, J, e, e_dot, xd, xdd_ref):
         return J.T @ (self.Kp_x * e + self.Kd_x * e_dot)
@@ -175,7 +171,7 @@ class CartesianFL(_CartesianLaw):
     def __init__(self, period, frame, reference, model, wn, zeta, damping: float = 0.0, model_every: int = 1):
         super().__init__(period, frame, reference, model, gravity_comp=False)
         m = frame.m
-        self.wn, self.zeta = _task_vector("wn", wn, m), _task_vector("zeta", zeta, m)
+        self.wn, self.zeta = joint_vector("wn", wn, m), joint_vector("zeta", zeta, m)
         self.Kp, self.Kd = self.wn**2, 2.0 * self.zeta * self.wn
         self.damping = float(damping)
         if int(model_every) < 1:

@@ -29,9 +29,11 @@ def new_code() -> str:
 def code_for(host: str, open_: bool = False, code: str | None = None) -> str | None:
     """The join code a server on `host` needs: none on loopback or with --open, else the given
     one (normalised) or a new one."""
-    if open_ or host in LOOPBACK:
-        return None if code is None or open_ else normalise(code)
-    return new_code() if code is None else normalise(code)
+    if open_:
+        return None
+    if code is not None:
+        return normalise(code)
+    return None if host in LOOPBACK else new_code()
 
 
 def normalise(code: str) -> str:

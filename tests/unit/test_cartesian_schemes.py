@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from app import cli
+from test_task_track import _run   # the command line run as a test calls it
 from app.control.cartesian import CartesianFL, InverseJacobian, TaskFrame, TaskReference, damped_inverse
 from app.experiments.task_track import load, resolve, run_job
 from app.params import ParamError
@@ -319,15 +319,6 @@ def test_puma_orientation_error_is_the_rotation_vector_from_r_to_r_star():
 
 
 # --- 8. the command line refuses what a scheme does not take ------------------------------------
-def _run(capsys, *argv):
-    try:
-        code = cli.main(["run", "task-track", *argv])
-    except SystemExit as e:                  # argparse's own refusal of a choice
-        code = e.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
-
-
 @pytest.mark.parametrize("argv, words", [
     (["--scheme", "transpose-jacobian", "--set", "damping=0.1"],
      ["damping belongs to", "inverse-jacobian", "cartesian-fl", "not transpose-jacobian"]),

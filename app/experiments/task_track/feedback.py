@@ -62,9 +62,10 @@ def resolve_feedback(exp: TaskTrack, q_start: np.ndarray) -> TaskTrack:
         PARAMS[name].check(float(getattr(exp, name)))
     if exp.gravity_comp not in (0, 1):
         raise ParamError(f"gravity_comp = {exp.gravity_comp:g}: allowed 0 (no ĝ) or 1 (ĝ(q) added)")
-    kw = {}
+    kw, inertia = {}, None
     if exp.scheme in ("transpose-jacobian", "impedance"):
-        lam = np.diag(task_inertia(robot.variant(), q_start))
+        inertia = task_inertia(robot.variant(), q_start)
+        lam = np.diag(inertia)
         for name, default in (("Kp_x", lam * OMEGA_X**2), ("Kd_x", 2.0 * lam * OMEGA_X)):
             value = getattr(exp, name)
             kw[name] = per_axis(name, tuple(default) if value is None else value, m)
@@ -79,15 +80,16 @@ def resolve_feedback(exp: TaskTrack, q_start: np.ndarray) -> TaskTrack:
     if exp.scheme == "impedance":
         length = float(np.linalg.norm(np.asarray(exp.x_to) - np.asarray(exp.x_from)))
         kw["wall"] = 0.75 * length if exp.wall is None else PARAMS["wall"].check(float(exp.wall))
-        exp = replace(exp, **kw)
-        _check_resolved(exp, q_start)
-    return replace(exp, **kw)
+    exp = replace(exp, **kw)
+    if exp.scheme == "impedance":
+        _check_resolved(exp, inertia)
+    return exp
 
 
-def _check_resolved(exp: TaskTrack, q_start) -> None:
+def _check_resolved(exp: TaskTrack, lam: np.ndarray) -> None:
     """Refuse a wall too stiff for the step: the lightest direction of the tip's inertia at A
-    against K_e must oscillate slowly enough for dt (app.physics.contact.Wall.resolved)."""
-    lam = task_inertia(exp.robot.variant(), q_start)
+    (lam, the task inertia there) against K_e must oscillate slowly enough for dt
+    (app.physics.contact.Wall.resolved)."""
     k = 2 if plane(exp.robot) is not None else 3
     mass = float(np.linalg.eigvalsh(lam[:k, :k])[0])
     wall = wall_of(exp)

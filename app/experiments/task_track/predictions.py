@@ -53,9 +53,9 @@ def inertia_along(exp, design, rows: int = 200) -> dict[str, np.ndarray]:
         J = frame.jacobian(q)[0]
         D = arm.mass(q)
         sigma.append(np.linalg.svd(J, compute_uv=False)[-1])
-        exact.append(np.linalg.eigvalsh(damped_inverse(J, 0.0).T @ D @ damped_inverse(J, 0.0))[-1])
-        damped.append(np.linalg.eigvalsh(damped_inverse(J, float(exp.damping)).T @ D @
-                                         damped_inverse(J, float(exp.damping)))[-1])
+        for out, lam in ((exact, 0.0), (damped, float(exp.damping))):
+            Jinv = damped_inverse(J, lam)
+            out.append(np.linalg.eigvalsh(Jinv.T @ D @ Jinv)[-1])
     return {"t": plan.t[idx], "sigma": np.array(sigma), "exact": np.array(exact), "damped": np.array(damped)}
 
 

@@ -58,7 +58,8 @@ class SchemeCompareView(PlotView):
     def simulated(self, a: Analysis, s: Simulation) -> None:
         costs = getattr(self, "costs", {})
         runs = []
-        for (exp, _), own in [(job, False) for job in self.variants(a)] + [((a.exp, None), True)]:
+        requests = [(exp, False) for exp, _ in self.variants(a)] + [(a.exp, True)]
+        for exp, own in requests:
             sim = s if own else variants.simulation_of(a, exp)
             err = np.linalg.norm(sim.x_ref - sim.x, axis=1)
             ratio = np.max(np.abs(sim.result.qd) / a.limit, axis=1)
